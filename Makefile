@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 READY  := $(VENV)/.installed
 
-.PHONY: demo test golden bench clean
+.PHONY: demo test lint golden bench clean
 
 $(READY): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,11 @@ demo: $(READY)
 ## make test: the whole suite
 test: $(READY)
 	$(BIN)/python -m pytest
+
+## make lint: ruff and mypy (strict on wheelsim/)
+lint: $(READY)
+	$(BIN)/ruff check wheelsim bench
+	$(BIN)/mypy
 
 ## make golden: rewrite tests/golden/ from the current CLI (review the diff like code)
 golden: $(READY)

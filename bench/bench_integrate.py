@@ -34,10 +34,10 @@ import numpy as np
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
 
-from wheelsim.integrate import integrate  # noqa: E402
-from wheelsim.kinematics import Kinematics  # noqa: E402
-from wheelsim.robotfile import load_robot  # noqa: E402
-from wheelsim.simulation import simulate  # noqa: E402
+from wheelsim.kinematics.jacobian import Kinematics  # noqa: E402
+from wheelsim.model.robotfile import load_robot  # noqa: E402
+from wheelsim.simulation.integrate import integrate  # noqa: E402
+from wheelsim.simulation.simulator import simulate  # noqa: E402
 
 ROBOT = os.path.join(ROOT, "robots", "mecanum.yaml")  # the seed's chapter 3 mecanum
 DT = 1e-3

@@ -75,15 +75,15 @@ API_RUN = textwrap.dedent('''
     # wheelsim's mission run through the Python API (for when `run` does not draw yet).
     import os, sys
     import numpy as np
-    from wheelsim.robotfile import load_robot
-    from wheelsim.kinematics import Kinematics
-    from wheelsim.trajectory import Trajectory
-    from wheelsim.plot import write_png
-    from wheelsim.animate import write_gif
+    from wheelsim.model.robotfile import load_robot
+    from wheelsim.kinematics.jacobian import Kinematics
+    from wheelsim.simulation.trajectory import Trajectory
+    from wheelsim.pictures.plot import write_png
+    from wheelsim.pictures.animate import write_gif
     out, omega, T, dt, fps, max_frames = sys.argv[1], [float(w) for w in sys.argv[2].split(",")], *map(float, sys.argv[3:7])
     robot = load_robot(os.path.join("robots", sys.argv[7] + ".yaml"))
     try:
-        from wheelsim.simulation import simulate
+        from wheelsim.simulation.simulator import simulate
         traj = simulate(robot, omega=omega, duration=T, dt=dt)
     except ImportError:
         k = Kinematics.of(robot)
@@ -92,7 +92,7 @@ API_RUN = textwrap.dedent('''
         pose = np.c_[zeta[0] * t, zeta[1] * t, zeta[2] * t]   # the strafe has r = 0
         traj = Trajectory(robot.name, k.wheels, t, pose, np.tile(zeta, (N + 1, 1)), np.tile(omega, (N + 1, 1)))
     try:
-        from wheelsim.trajectory import write_csv
+        from wheelsim.output.csvfile import write_csv
         write_csv(traj, os.path.join(out, robot.name + ".csv"))
     except ImportError:
         pass

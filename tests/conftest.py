@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from wheelsim.robot import Robot
-from wheelsim.robotfile import parse_robot
+from wheelsim.model.robot import Robot
+from wheelsim.model.robotfile import parse_robot
 
 # The seed's chapter 3 mecanum: a = 0.3, wheels at (l, d), (-l, d), (-l, -d), (l, -d) with
 # l = 0.3, d = 0.2 and rollers +45, -45, +45, -45 (its eq. 3.5).

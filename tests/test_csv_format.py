@@ -8,7 +8,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from wheelsim.trajectory import Trajectory, format_rows, read_csv, write_csv
+from wheelsim.output.csvfile import format_rows, read_csv, write_csv
+from wheelsim.simulation.trajectory import Trajectory
 
 SETTINGS = settings(max_examples=150, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow])

@@ -16,8 +16,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelsim.errors import OptionError
-from wheelsim.integrate import integrate, integrate_constant
-from wheelsim.timegrid import MAX_STEPS, step_count, time_grid
+from wheelsim.simulation.integrate import integrate, integrate_constant
+from wheelsim.simulation.timegrid import MAX_STEPS, step_count, time_grid
 
 
 def textbook_arc(twist, t, initial=(0.0, 0.0, 0.0)):

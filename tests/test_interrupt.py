@@ -4,7 +4,7 @@ Real runs are interrupted with SIGINT and SIGTERM while they are writing (a CSV 
 million rows, a GIF of 2000 frames): the test waits until the temporary file
 ``.wheelsim-*.tmp`` has bytes in it, then sends the signal. Afterwards the directory
 holds exactly what it held before, byte for byte. Unit tests interrupt
-:func:`wheelsim.output.atomic_file` mid-write with KeyboardInterrupt and SystemExit.
+:func:`wheelsim.output.atomic.atomic_file` mid-write with KeyboardInterrupt and SystemExit.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import pytest
 
 from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
 from wheelsim.errors import OutputError
-from wheelsim.output import TEMP_PREFIX, atomic_file
+from wheelsim.output.atomic import TEMP_PREFIX, atomic_file
 
 HAS_RUN = (ROOT / "wheelsim" / "cli" / "run_command.py").exists()
 HAS_ANIMATE = (ROOT / "wheelsim" / "cli" / "picture_commands.py").exists()

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelsim import Kinematics, KinematicsError, analyze, parse_robot
-from wheelsim.kinematics import roller_rows
+from wheelsim.kinematics.jacobian import roller_rows
 
 
 def robot(wheels: list[dict], angle_unit: str = "deg", name: str = "r") -> Kinematics:

@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 from PIL import Image, ImageSequence
 
-from wheelsim import draw
-from wheelsim.animate import COLOURS, MAX_FPS, GifInfo, plan_frames, write_gif
+from wheelsim.pictures import draw
+from wheelsim.pictures.animate import COLOURS, MAX_FPS, GifInfo, plan_frames, write_gif
 from wheelsim.errors import OptionError, OutputError
-from wheelsim.kinematics import Kinematics
-from wheelsim.plot import write_png
-from wheelsim.robotfile import parse_robot
-from wheelsim.trajectory import Trajectory
+from wheelsim.kinematics.jacobian import Kinematics
+from wheelsim.pictures.plot import write_png
+from wheelsim.model.robotfile import parse_robot
+from wheelsim.simulation.trajectory import Trajectory
 
 MECANUM = """
 name: mecanum
@@ -228,7 +228,7 @@ def test_unwritable_png_path_is_an_output_error(tmp_path) -> None:
 
 
 def test_picture_modules_import_matplotlib_only_when_drawing() -> None:
-    code = ("import sys, wheelsim.draw, wheelsim.plot, wheelsim.animate; "
+    code = ("import sys, wheelsim.pictures.draw, wheelsim.pictures.plot, wheelsim.pictures.animate; "
             "print('matplotlib' in sys.modules, 'PIL' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "False"]
@@ -256,13 +256,13 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
 
 
 def test_plot_and_animate_redraw_from_a_csv(tmp_path) -> None:
-    from wheelsim import trajectory
+    from wheelsim.output import csvfile
 
     traj, _robot = closed_form(MECANUM, STRAFE, T=2.0)
     robot_file = tmp_path / "mecanum.yaml"
     robot_file.write_text(MECANUM)
     csv = tmp_path / "mecanum.csv"
-    trajectory.write_csv(traj, csv)
+    csvfile.write_csv(traj, csv)
     done = _cli("plot", str(csv), "--robot", str(robot_file), "--size", "400x240")
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == str(tmp_path / "mecanum.png")
@@ -278,7 +278,7 @@ def test_plot_and_animate_redraw_from_a_csv(tmp_path) -> None:
 
 
 def test_layout_png_draws_every_robot_type(tmp_path) -> None:
-    from wheelsim.plot import write_layout_png
+    from wheelsim.pictures.plot import write_layout_png
 
     for i, text in enumerate([MECANUM, CASTOR]):
         write_layout_png(parse_robot(text), tmp_path / f"{i}.png", size=(320, 320))

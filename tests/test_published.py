@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from wheelsim import parse_robot, simulate
-from wheelsim.steering import steered_kinematics
+from wheelsim.kinematics.steering import steered_kinematics
 
 EXACT = 1e-8
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from wheelsim.errors import KinematicsError, ScheduleError
-from wheelsim.kinematics import Kinematics
-from wheelsim.schedule import (constant_omega, constant_twist, load_schedule, parse_csv_schedule,
+from wheelsim.kinematics.jacobian import Kinematics
+from wheelsim.simulation.schedule import (constant_omega, constant_twist, load_schedule, parse_csv_schedule,
                                parse_yaml_schedule, resolve)
-from wheelsim.simulation import simulate
+from wheelsim.simulation.simulator import simulate
 
 # Seed mecanum (conftest): u = a/4 (w1 + w2 + w3 + w4), v = a/4 (w1 - w2 + w3 - w4) with a = 0.3.
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from wheelsim.errors import KinematicsError, OptionError, ScheduleError
-from wheelsim.simulation import simulate
-from wheelsim.trajectory import read_csv, write_csv
+from wheelsim.errors import KinematicsError, OptionError, ScheduleError, TrajectoryFileError
+from wheelsim.simulation.simulator import simulate
+from wheelsim.output.csvfile import read_csv, write_csv
 
 
 def seed_mecanum_loop(omega, a=0.3, l_total=0.6, w_total=0.4, dt=0.1, ts=10.0):
@@ -184,18 +184,18 @@ def test_csv_numbers_are_short_and_never_negative_zero(mecanum, tmp_path):
 def test_read_csv_refuses_malformed(tmp_path, text, line, needle):
     path = tmp_path / "bad.csv"
     path.write_text(text)
-    with pytest.raises(ScheduleError) as info:
+    with pytest.raises(TrajectoryFileError) as info:
         read_csv(path)
     assert info.value.line == line and needle in str(info.value), str(info.value)
 
 
 def test_run_help_default_duration_is_simulates():
     from wheelsim.cli.run_command import DEFAULT_DURATION as shown
-    from wheelsim.simulation import DEFAULT_DURATION
+    from wheelsim.simulation.simulator import DEFAULT_DURATION
     assert shown == DEFAULT_DURATION
 
 
 def test_public_simulate_is_the_function_even_after_its_module_loads():
     import wheelsim
-    import wheelsim.simulation
-    assert wheelsim.simulate is wheelsim.simulation.simulate
+    import wheelsim.simulation.simulator
+    assert wheelsim.simulate is wheelsim.simulation.simulator.simulate

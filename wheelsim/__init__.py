@@ -8,16 +8,24 @@ Conventions (REP-103): body x forward, y left, z up; twists (u, v, r) in m/s, m/
 in the body frame; poses (x, y, psi) in m, m, rad in the ground frame; wheel speeds rad/s.
 """
 
-from .errors import (KinematicsError, OptionError, OutputError, RobotFileError, ScheduleError,
-                     WheelsimError)
-from .kinematics import Analysis, Kinematics, analyze
-from .robot import Robot, Wheel
-from .robotfile import load_robot, parse_robot
-from .trajectory import Trajectory, read_csv, write_csv
+from .errors import (
+    KinematicsError,
+    OptionError,
+    OutputError,
+    RobotFileError,
+    ScheduleError,
+    TrajectoryFileError,
+    WheelsimError,
+)
+from .kinematics.jacobian import Analysis, Kinematics, analyze
+from .model.robot import Robot, Wheel
+from .model.robotfile import load_robot, parse_robot
+from .output.csvfile import read_csv, write_csv
+from .simulation.trajectory import Trajectory
 
 __all__ = [
     "Analysis", "Kinematics", "KinematicsError", "OptionError", "OutputError", "Robot", "RobotFileError",
-    "ScheduleError", "Trajectory", "Wheel", "WheelsimError", "analyze", "load_robot", "parse_robot",
+    "ScheduleError", "Trajectory", "TrajectoryFileError", "Wheel", "WheelsimError", "analyze", "load_robot", "parse_robot",
     "read_csv", "simulate", "write_csv",
 ]
 __version__ = "0.1.0"
@@ -27,7 +35,7 @@ def __getattr__(name: str) -> object:
     # The simulator (schedules, integrators, steering) loads on first use, so commands that
     # only read a robot start fast.
     if name == "simulate":
-        from .simulation import simulate
+        from .simulation.simulator import simulate
 
         return simulate
     raise AttributeError(f"module 'wheelsim' has no attribute {name!r}")

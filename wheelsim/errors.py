@@ -35,7 +35,7 @@ class WheelsimError(Exception):
         self.line = line
         self.hint = hint
 
-    def where(self, source: str | None = None, field: str | None = None) -> "WheelsimError":
+    def where(self, source: str | None = None, field: str | None = None) -> WheelsimError:
         """Fill in the source and field if they are not known yet; returns self."""
         self.source = self.source or source
         self.field = self.field or field
@@ -57,6 +57,10 @@ class RobotFileError(WheelsimError):
 
 class ScheduleError(WheelsimError):
     """A wheel-speed schedule (file or options) that cannot be used."""
+
+
+class TrajectoryFileError(WheelsimError):
+    """A trajectory CSV (a run's output, read back by plot or animate) that cannot be used."""
 
 
 class KinematicsError(WheelsimError):

@@ -23,9 +23,11 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
-from . import robot_commands  # noqa: E402,F401  (registers matrix, inverse, info, schema)
-from . import run_command  # noqa: E402,F401
-from . import picture_commands  # noqa: E402,F401
+from . import (
+    picture_commands,  # noqa: E402,F401
+    robot_commands,  # noqa: E402,F401  (registers matrix, inverse, info, schema)
+    run_command,  # noqa: E402,F401
+)
 
 
 def _interrupted(signum: int, frame: object) -> None:

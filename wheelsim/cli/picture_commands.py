@@ -20,7 +20,7 @@ from . import app
 from .common import echo
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..animate import GifInfo
+    from ..pictures.animate import GifInfo
 
 CsvArg = Annotated[str, typer.Argument(metavar="CSV", help="A run's CSV, as written by 'wheelsim run'.", show_default=False)]
 RobotOpt = Annotated[str, typer.Option("--robot", "-r", metavar="ROBOT",
@@ -61,15 +61,15 @@ def gif_progress(label: str = "GIF") -> Optional[Callable[[int, int], None]]:
     return show
 
 
-def announce_gif(info: "GifInfo") -> None:
+def announce_gif(info: GifInfo) -> None:
     """One stderr line when the GIF has fewer frames than the run has rows (and why)."""
     if info.subsampled:
         print(f"wheelsim: note: {info.describe()}", file=sys.stderr)
 
 
 def _load(csv: str, robot: str):  # type: ignore[no-untyped-def]
-    from ..robotfile import load_robot
-    from ..trajectory import read_csv
+    from ..model.robotfile import load_robot
+    from ..output.csvfile import read_csv
 
     bot = load_robot(robot)
     traj = read_csv(csv, robot=bot.name)
@@ -93,7 +93,7 @@ def plot_command(
 
     Example: wheelsim plot out/mecanum.csv --robot robots/mecanum.yaml
     """
-    from ..plot import check_size, write_png
+    from ..pictures.plot import check_size, write_png
 
     path = png or default_path(csv, ".png")
     dims = parse_size(size, "--size")
@@ -122,8 +122,8 @@ def animate_command(
 
     Example: wheelsim animate out/mecanum.csv --robot robots/mecanum.yaml --fps 25
     """
-    from ..animate import write_gif
-    from ..plot import check_size
+    from ..pictures.animate import write_gif
+    from ..pictures.plot import check_size
 
     path = gif or default_path(csv, ".gif")
     dims = parse_size(size, "--size")

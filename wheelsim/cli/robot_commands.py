@@ -8,12 +8,11 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from .. import report
 from ..errors import KinematicsError, OptionError
-from ..kinematics import Kinematics, analyze
-from ..robotfile import load_robot
-from ..steering import steered_kinematics
-from . import app
+from ..kinematics.jacobian import Kinematics, analyze
+from ..kinematics.steering import steered_kinematics
+from ..model.robotfile import load_robot
+from . import app, report
 from .common import echo, echo_json, parse_floats, warn
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/mecanum.yaml.", show_default=False)]
@@ -94,7 +93,7 @@ def info(
     """
     rob = load_robot(robot)
     if png:
-        from ..plot import write_layout_png
+        from ..pictures.plot import write_layout_png
 
         write_layout_png(rob, png)
     kin = Kinematics.of(rob)
@@ -113,6 +112,6 @@ def schema() -> None:
 
     Example: wheelsim schema > robot.schema.json
     """
-    from ..robot import Robot
+    from ..model.robot import Robot
 
     echo(json.dumps(Robot.model_json_schema(), indent=2))

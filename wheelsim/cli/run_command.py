@@ -16,17 +16,16 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
-from .. import report
 from ..errors import OptionError
-from ..kinematics import Kinematics, analyze
-from ..output import check_target, prepare_dir
-from ..robot import Robot
-from ..robotfile import load_robot
-from . import app
+from ..kinematics.jacobian import Kinematics, analyze
+from ..model.robot import Robot
+from ..model.robotfile import load_robot
+from ..output.atomic import check_target, prepare_dir
+from . import app, report
 from .common import echo, echo_json, parse_floats, warn
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
-    from ..trajectory import Trajectory
+    from ..simulation.trajectory import Trajectory
 
 DEFAULT_DURATION = 10.0
 """simulate()'s default for constant inputs (wheelsim.simulation.DEFAULT_DURATION, checked by a test)."""
@@ -98,7 +97,7 @@ def run(
         raise OptionError("give exactly one of --omega, --twist or --schedule"
                           + (f" (got {' and '.join(given)})" if given else ""),
                           hint="e.g. wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5")
-    from ..simulation import simulate
+    from ..simulation.simulator import simulate
 
     rob = load_robot(robot)
     kin = Kinematics.of(rob)
@@ -155,18 +154,18 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         return given if given else os.path.join(out, f"{rob.name}.{ext}")
 
     def write_gif(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..animate import write_gif as animate  # matplotlib only for runs that draw
+        from ..pictures.animate import write_gif as animate  # matplotlib only for runs that draw
         from .picture_commands import announce_gif, gif_progress
 
         announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress()))
 
     def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..plot import write_png as plot
+        from ..pictures.plot import write_png as plot
 
         plot(traj, robot, file)
 
     def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..trajectory import write_csv as write
+        from ..output.csvfile import write_csv as write
 
         write(traj, file)
 
@@ -176,7 +175,7 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
     if gif is not None:
         outputs.append(Output("gif", path(gif, "gif"), write_gif))
     if gif is not None:
-        from ..animate import check_frame_options  # no matplotlib: the module draws lazily
+        from ..pictures.animate import check_frame_options  # no matplotlib: the module draws lazily
 
         check_frame_options(fps, max_frames)
     for item in outputs:

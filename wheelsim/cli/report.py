@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from .kinematics import AXES, Analysis, Kinematics, describe
-from .robot import Robot
-from .steering import mobility
+from ..kinematics.jacobian import AXES, Analysis, Kinematics, describe
+from ..kinematics.steering import mobility
+from ..model.robot import Robot
 
 MATRIX_FORMATS = ("text", "json", "csv", "c")
 

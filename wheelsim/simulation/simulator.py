@@ -17,16 +17,25 @@ from typing import Any
 
 import numpy as np
 
-from .errors import OptionError
+from ..errors import OptionError
+from ..kinematics.drive import Drive
+from ..kinematics.jacobian import Kinematics, analyze
+from ..kinematics.steering import castor_swivel, kinematics_at, steered_kinematics
+from ..model.robot import Robot
+from ..model.robotfile import load_robot
 from .integrate import CHUNK, METHODS, arc, integrate, integrate_constant
+from .schedule import (
+    Inputs,
+    Schedule,
+    TableSchedule,
+    constant_omega,
+    constant_twist,
+    load_schedule,
+    per_step_omega,
+    per_step_twist,
+    resolve,
+)
 from .timegrid import grid_times, step_count
-from .kinematics import Kinematics, analyze
-from .robot import Robot
-from .robotfile import load_robot
-from .schedule import (Inputs, Schedule, TableSchedule, constant_omega, constant_twist, load_schedule,
-                       per_step_omega, per_step_twist, resolve)
-from .drive import Drive
-from .steering import castor_swivel, kinematics_at, steered_kinematics
 from .trajectory import Trajectory
 
 DEFAULT_DURATION = 10.0

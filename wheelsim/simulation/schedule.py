@@ -48,11 +48,11 @@ from typing import Any, Literal, Union
 
 import numpy as np
 
-from .errors import KinematicsError, ScheduleError
+from ..errors import KinematicsError, ScheduleError
+from ..kinematics.drive import Drive
+from ..kinematics.jacobian import Kinematics
+from ..model.yamlfile import Path, line_of, parse_yaml, read_text
 from .timegrid import GRID_TOL, MAX_STEPS
-from .drive import Drive
-from .kinematics import Kinematics
-from .yamlfile import Path, line_of, parse_yaml, read_text
 
 Frame = Literal["body", "world"]
 SEGMENT_KEYS = ("duration", "omega", "twist", "frame", "steer")

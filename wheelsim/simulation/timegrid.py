@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from .errors import OptionError
+from ..errors import OptionError
 
 MAX_STEPS = 50_000_000
 """Most steps one run may have: (N+1) poses, twists and wheel speeds are ~3 GB there."""

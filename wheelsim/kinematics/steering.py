@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import RANK_TOL, Kinematics, system
-from .robot import Robot, WheelArrays
+from ..model.robot import Robot, WheelArrays
+from .jacobian import RANK_TOL, Kinematics, system
 
 STILL = 1e-12
 """Contact speeds (m/s) below this leave a module's angle where it is."""

@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from .errors import WheelsimError
+from ..errors import WheelsimError
 
 MAX_BYTES = 1 << 20
 """Largest file read (1 MiB); robot and schedule files are a few kilobytes."""

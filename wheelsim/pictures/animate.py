@@ -28,11 +28,11 @@ from typing import IO
 
 import numpy as np
 
+from ..errors import OptionError
+from ..model.robot import Robot
+from ..output.atomic import atomic_file
+from ..simulation.trajectory import Trajectory
 from . import draw, plot
-from .errors import OptionError
-from .output import atomic_file
-from .robot import Robot
-from .trajectory import Trajectory
 
 DEFAULT_SIZE = (480, 480)
 DEFAULT_MAX_FRAMES = 500
@@ -162,7 +162,7 @@ class _PixelMap:
 
 
 def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray,
-                size: tuple[int, int]) -> tuple["object", _PixelMap, tuple[int, int]]:
+                size: tuple[int, int]) -> tuple[object, _PixelMap, tuple[int, int]]:
     """Render the still parts once with matplotlib.
 
     Returns the P-mode background, the pixel map and the axes' top-left corner in pixels.
@@ -299,7 +299,7 @@ def _write_header(f: IO[bytes], size: tuple[int, int], palette: list[int]) -> No
     f.write(b"!\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")
 
 
-def _write_frame(f: IO[bytes], frame: "object", previous: np.ndarray | None, delay_cs: int) -> np.ndarray:
+def _write_frame(f: IO[bytes], frame: object, previous: np.ndarray | None, delay_cs: int) -> np.ndarray:
     """Encode one frame as the rectangle that changed since ``previous`` (disposal 1: keep).
 
     Returns this frame's pixels for the next comparison. A frame identical to the one

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import KinematicsError
-from .robot import Robot, WheelArrays
+from ..errors import KinematicsError
+from ..model.robot import Robot, WheelArrays
 
 RANK_TOL = 1e-10
 """A singular value below RANK_TOL * largest counts as zero."""
@@ -193,7 +193,7 @@ class Kinematics:
     length: float
 
     @classmethod
-    def of(cls, robot: Robot, theta: np.ndarray | None = None) -> "Kinematics":
+    def of(cls, robot: Robot, theta: np.ndarray | None = None) -> Kinematics:
         w = robot.arrays()
         M, S = system(w, theta)
         if not (np.isfinite(M).all() and np.isfinite(S).all()):  # a validated Robot cannot get here
@@ -244,8 +244,8 @@ class Kinematics:
         bound = FEASIBLE_TOL * (1.0 / scale[..., 0] + np.linalg.norm(unit, axis=-1))
         bad = np.linalg.norm(residual, axis=-1) > bound
         if np.any(bad):
-            first = (lambda x: x[bad][0]) if zeta.ndim > 1 else (lambda x: x)
-            raise self._refusal(first(zeta), first(unit), first(residual), float(first(scale)[0]))
+            k = int(np.argmax(bad)) if zeta.ndim > 1 else ...
+            raise self._refusal(zeta[k], unit[k], residual[k], float(scale[k][0]))
         with np.errstate(over="ignore", invalid="ignore"):
             omega = zeta @ self.M.T
         if not np.all(np.isfinite(omega)):

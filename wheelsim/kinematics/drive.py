@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kinematics import FEASIBLE_TOL, Kinematics, least_squares_map, system
-from .robot import Robot
+from ..model.robot import Robot
+from .jacobian import FEASIBLE_TOL, Kinematics, least_squares_map, system
 from .steering import steering_angles
 
 

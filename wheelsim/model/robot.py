@@ -142,7 +142,7 @@ class Skid(BaseModel):
     x_icr: Length = Field(0.0, description="body x of the tracks' ICRs, m")
 
     @model_validator(mode="after")
-    def _one_model(self) -> "Skid":
+    def _one_model(self) -> Skid:
         icr = self.y_left is not None or self.y_right is not None
         if (self.track_factor is None) == (not icr):
             raise PydanticCustomError("skid_model", "give either track_factor, or y_left and y_right (and x_icr)")
@@ -174,7 +174,7 @@ class Robot(BaseModel):
         return value
 
     @model_validator(mode="after")
-    def _check_wheels(self) -> "Robot":
+    def _check_wheels(self) -> Robot:
         seen: dict[str, int] = {}
         limit = 90.0 if self.angle_unit == "deg" else math.pi / 2
         for i, wheel in enumerate(self.wheels):
@@ -199,7 +199,7 @@ class Robot(BaseModel):
     def wheel_names(self) -> tuple[str, ...]:
         return tuple(w.name for w in self.wheels)
 
-    def arrays(self) -> "WheelArrays":
+    def arrays(self) -> WheelArrays:
         """The wheels as plain numpy arrays in SI units and radians, for kinematics."""
         rad = np.deg2rad if self.angle_unit == "deg" else np.asarray
         ws = self.wheels

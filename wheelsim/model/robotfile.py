@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from .errors import RobotFileError
+from ..errors import RobotFileError
 from .robot import Body, Robot, Skid, Wheel
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 

@@ -10,9 +10,9 @@ import contextlib
 import os
 import tempfile
 from collections.abc import Iterator
-from typing import IO
+from typing import IO, Any
 
-from .errors import OutputError
+from ..errors import OutputError
 
 TEMP_PREFIX = ".wheelsim-"
 
@@ -42,7 +42,7 @@ def check_target(path: str) -> None:
 
 
 @contextlib.contextmanager
-def atomic_file(path: str, mode: str = "w", **open_args: object) -> Iterator[IO]:
+def atomic_file(path: str, mode: str = "w", **open_args: object) -> Iterator[IO[Any]]:
     """Open a temporary file next to ``path``; on success rename it onto ``path``.
 
     On any exception (KeyboardInterrupt and SystemExit included) the temporary file is

@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import OptionError
+from ..model.robot import Robot
+from ..output.atomic import atomic_file
+from ..simulation.trajectory import Trajectory
 from . import draw
-from .errors import OptionError
-from .output import atomic_file
-from .robot import Robot
-from .trajectory import Trajectory
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -75,7 +75,7 @@ def new_figure(size: tuple[int, int]) -> Any:
     return fig
 
 
-def path_axes(ax: "Axes", traj: Trajectory, limits: tuple[float, float, float, float], *,
+def path_axes(ax: Axes, traj: Trajectory, limits: tuple[float, float, float, float], *,
               faint: bool = False, fontsize: float = 9.0) -> None:
     """Draw what the PNG and the GIF share in the path panel: grid, REP-103 labels, the path.
 
@@ -95,7 +95,7 @@ def path_axes(ax: "Axes", traj: Trajectory, limits: tuple[float, float, float, f
     ax.plot([xy[0, 0]], [xy[0, 1]], marker="o", markersize=4, color=rgb(PATH), zorder=1)
 
 
-def _draw_footprint(ax: "Axes", fp: draw.Footprint, pose: np.ndarray, *, theta: np.ndarray | None,
+def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np.ndarray | None,
                     signs: np.ndarray | None, alpha: float, wheel_colours: list[Any] | None, zorder: float) -> None:
     from matplotlib.collections import LineCollection, PolyCollection
 
@@ -214,7 +214,7 @@ def _fixed(value: float, digits: int) -> str:
     return text[1:] if text.startswith("-") and float(text) == 0 else text
 
 
-def _time_axes(ax: "Axes", t: np.ndarray) -> None:
+def _time_axes(ax: Axes, t: np.ndarray) -> None:
     ax.grid(True, color="0.9", linewidth=0.8)
     ax.tick_params(labelsize=8)
     if len(t) > 1 and t[-1] > t[0]:
@@ -223,7 +223,7 @@ def _time_axes(ax: "Axes", t: np.ndarray) -> None:
     _pad_limits(ax, values)
 
 
-def _pad_limits(ax: "Axes", values: np.ndarray) -> None:
+def _pad_limits(ax: Axes, values: np.ndarray) -> None:
     """y limits that show constant lines clearly instead of matplotlib's 1e-16 zoom."""
     values = values[np.isfinite(values)] if values.size else np.zeros(1)
     lo, hi = (float(values.min()), float(values.max())) if values.size else (0.0, 0.0)
@@ -235,7 +235,7 @@ def _pad_limits(ax: "Axes", values: np.ndarray) -> None:
 NOISE = 1e-9  # |value| below this on a twist panel is rounding noise
 
 
-def _align_zero(left: "Axes", right: "Axes", values: np.ndarray) -> None:
+def _align_zero(left: Axes, right: Axes, values: np.ndarray) -> None:
     """Scale the right axis so both zero lines are one line and both data sets fill the panel.
 
     The right values are mapped onto the left scale by the ratio of the largest magnitudes,

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .robot import Robot
-from .steering import hold_while_still, steering_angles
-from .trajectory import Trajectory
+from ..kinematics.steering import hold_while_still, steering_angles
+from ..model.robot import Robot
+from ..simulation.trajectory import Trajectory
 
 SKID = 1e-6
 """Side slip (rad/s) above which a wheel is drawn as skidding."""

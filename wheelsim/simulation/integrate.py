@@ -47,7 +47,7 @@ from typing import Literal
 
 import numpy as np
 
-from .errors import OptionError
+from ..errors import OptionError
 from .timegrid import MAX_STEPS
 
 Method = Literal["exact", "euler", "rk4"]
@@ -252,7 +252,7 @@ def _compensated_cumsum(a: np.ndarray, out: np.ndarray, work: np.ndarray, err: n
     total += err
 
 
-def _turn(local: np.ndarray, base: "_Sum", c: np.ndarray, s: np.ndarray, work: np.ndarray) -> None:
+def _turn(local: np.ndarray, base: _Sum, c: np.ndarray, s: np.ndarray, work: np.ndarray) -> None:
     """c, s = cos, sin of (base + local), local being the angle from the block's start.
 
     numpy's sine and cosine of small arguments are 2-3x faster than of large ones (no

@@ -1,0 +1,1 @@
+"""Robot -> wheel Jacobians M, S, W, their analysis, steering and mobility (pure numpy)."""

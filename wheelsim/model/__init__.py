@@ -1,0 +1,1 @@
+"""Robot files -> validated :class:`Robot` (pydantic), and the safe YAML reading under them."""

@@ -1,0 +1,1 @@
+"""Trajectories to files: CSV, and atomic writing of output files."""

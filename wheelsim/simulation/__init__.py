@@ -1,0 +1,1 @@
+"""Inputs (wheel speeds, twists, schedules) -> per-step plan -> integration -> Trajectory (numpy)."""
