@@ -73,3 +73,7 @@ class OptionError(WheelsimError):
 
 class OutputError(WheelsimError):
     """An output file or directory that cannot be written."""
+
+
+class ExportError(WheelsimError):
+    """A robot that a target format (a ros2_controllers controller, a URDF import) cannot express."""

@@ -24,6 +24,7 @@ app = typer.Typer(
 )
 
 from . import (
+    bridge_commands,  # noqa: E402,F401  (export, import)
     picture_commands,  # noqa: E402,F401
     robot_commands,  # noqa: E402,F401  (registers matrix, inverse, info, schema)
     run_command,  # noqa: E402,F401

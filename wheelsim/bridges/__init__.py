@@ -1,0 +1,1 @@
+"""Bridges to the ecosystem: ros2_controllers parameters out, URDF in."""
