@@ -73,7 +73,7 @@ def _load(csv: str, robot: str):  # type: ignore[no-untyped-def]
 
     bot = load_robot(robot)
     traj = read_csv(csv, robot=bot.name)
-    driven = tuple(w.name for w in bot.wheels if w.driven and w.type != "castor")
+    driven = tuple(w.name for w in bot.wheels if w.driven)
     if tuple(traj.wheels) != driven:
         raise OptionError(f"the CSV's wheels ({', '.join(traj.wheels) or 'none'}) are not the driven wheels of "
                           f"robot {bot.name!r} ({', '.join(driven) or 'none'})", source=csv,

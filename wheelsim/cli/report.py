@@ -95,7 +95,7 @@ def wheel_table(robot: Robot) -> str:
     rows = []
     for i, w in enumerate(robot.wheels):
         phi = "-" if w.phi is None else _fmt(w.phi)
-        kind = w.type + ("" if w.driven and w.type != "castor" else " (passive)")
+        kind = w.type.value + ("" if w.driven else " (passive)")
         rows.append([str(i), w.name, kind, _fmt(w.a), _fmt(w.theta), _fmt(w.dx), _fmt(w.dy), phi,
                      "-" if w.d is None else _fmt(w.d)])
     header = ["#", "wheel", "type", "a [m]", f"theta [{unit}]", "dx [m]", "dy [m]", f"phi [{unit}]", "d [m]"]
@@ -186,10 +186,10 @@ def info_text(robot: Robot, kin: Kinematics, an: Analysis) -> str:
     mob = mobility(robot)
     out.append(f"mobility:           degree {mob.mobility}, steerability {mob.steerability}, "
                f"maneuverability {mob.maneuverability}: class {mob.label}")
-    if an.rank < mob.mobility and not any(w.type == "steered" for w in robot.wheels):
+    if an.rank < mob.mobility and not robot.arrays().steered.any():
         out.append(f"                    (no wheel forbids those {mob.mobility} motions, but its driven wheels "
                    f"command only {an.rank})")
-    if any(w.type == "steered" for w in robot.wheels):
+    if robot.arrays().steered.any():
         out.append("                    (rank and directions above are at the steering angles in the file)")
     if robot.skid is not None:
         model = (f"track factor {robot.skid.track_factor:g}" if robot.skid.track_factor is not None else

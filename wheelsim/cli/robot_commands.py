@@ -11,6 +11,7 @@ import typer
 from ..errors import KinematicsError, OptionError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..kinematics.steering import steered_kinematics
+from ..model.robot import WheelKind
 from ..model.robotfile import load_robot
 from . import app, report
 from .common import echo, echo_json, parse_floats, warn
@@ -69,7 +70,7 @@ def inverse(
         omega = kin.inverse(zeta)
     except KinematicsError as exc:
         raise exc.where("--twist") from None
-    names = [w.name for w in rob.wheels if w.type == "steered"]
+    names = [w.name for w in rob.wheels if w.type is WheelKind.STEERED]
     steer = {n: float(np.degrees(x) if rob.angle_unit == "deg" else x) for n, x in zip(names, angles)}
     if json_out:
         echo_json(report.inverse_dict(kin, zeta, omega, steer))

@@ -18,7 +18,7 @@ import typer
 
 from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics, analyze
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
 from ..output.atomic import check_target, prepare_dir
 from . import app, report
@@ -108,7 +108,7 @@ def run(
     omega_v = None if omega is None else parse_floats(
         omega, "--omega", len(kin.wheels), "wheel speeds (rad/s) for " + ", ".join(kin.wheels))
     twist_v = None if twist is None else parse_floats(twist, "--twist", 3, "numbers u,v,r")
-    steered = [w.name for w in rob.wheels if w.type == "steered"]
+    steered = [w.name for w in rob.wheels if w.type is WheelKind.STEERED]
     if steer is not None and not steered:
         raise OptionError(f"robot {rob.name!r} has no steered wheels", source="--steer",
                           hint="--steer sets the angles of wheels with type: steered")

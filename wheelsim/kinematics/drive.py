@@ -29,7 +29,7 @@ class Drive:
         self.robot = robot
         self.arrays = robot.arrays()
         self.kin = Kinematics.of(robot)
-        self._mask = np.array([k == "steered" for k in self.arrays.kind])
+        self._mask = self.arrays.steered
         self.steered = tuple(n for n, s in zip(self.arrays.names, self._mask) if s)
         self.rest = self.arrays.theta[self._mask]
 

@@ -72,12 +72,10 @@ def system(w: WheelArrays, theta: np.ndarray | None = None) -> tuple[np.ndarray,
     Rows are in rad/s per unit twist: each is divided by its wheel's radius.
     """
     theta = w.theta if theta is None else theta
-    roller = np.array([k == "roller" for k in w.kind])
     # a fixed or steered wheel rolls like a roller wheel with phi = 0, and cannot slide
-    rolling = roller_rows(w.a, theta, w.dx, w.dy, np.where(roller, w.phi, 0.0))
-    sliding = np.array([k in ("fixed", "steered") for k in w.kind])
+    rolling = roller_rows(w.a, theta, w.dx, w.dy, np.where(w.roller, w.phi, 0.0))
     _, Y = contact_rows(theta, w.dx, w.dy)
-    return rolling[..., w.driven, :], (Y / w.a[:, None])[..., sliding, :]
+    return rolling[..., w.driven, :], (Y / w.a[..., None])[..., w.sliding, :]
 
 
 def least_squares_map(A: np.ndarray) -> np.ndarray:
@@ -200,7 +198,7 @@ class Kinematics:
             raise KinematicsError(f"robot {robot.name!r}: the wheel matrix has non-finite entries",
                                   hint="wheel radii, positions and roller angles must be moderate numbers")
         rows = np.vstack([M, S])
-        radius = np.concatenate([w.a[w.driven], w.a[[k in ("fixed", "steered") for k in w.kind]]])
+        radius = np.concatenate([w.a[w.driven], w.a[w.sliding]])
         if len(radius) and np.all(radius == radius[0]):
             # One radius for all: factor it out, so the seed's W = (a/4)[...] comes out exact
             # (0.075, not 0.07499999999999998 from inverting rows of 1/0.3).
@@ -209,7 +207,7 @@ class Kinematics:
             W = least_squares_map(rows)[:, : len(M)]
         if robot.skid is not None:
             M, W = skid_maps(w, robot.skid.track_factor, robot.skid.y_left, robot.skid.y_right, robot.skid.x_icr)
-        sliding = tuple(n for n, k in zip(w.names, w.kind) if k in ("fixed", "steered"))
+        sliding = tuple(n for n, s in zip(w.names, w.sliding) if s)
         length = float(np.sqrt(np.mean(w.dx**2 + w.dy**2))) or float(np.mean(w.a))
         driven = tuple(n for n, d in zip(w.names, w.driven) if d)
         return cls(robot.name, driven, sliding, M, S, W, length)

@@ -37,7 +37,7 @@ def steering_angles(w: WheelArrays, twist: np.ndarray, current: np.ndarray | Non
     keeps its angle. For a sequence of twists (N, 3) each row starts from the previous
     row's angles, so modules turn continuously.
     """
-    steered = np.array([k == "steered" for k in w.kind])
+    steered = w.steered
     zeta = np.asarray(twist, float)
     vx = zeta[..., 0:1] - zeta[..., 2:3] * w.dy[steered]
     vy = zeta[..., 1:2] + zeta[..., 2:3] * w.dx[steered]
@@ -68,7 +68,7 @@ def kinematics_at(robot: Robot, steer: np.ndarray) -> Kinematics:
     """Kinematics with the steered wheels at angles ``steer`` (m,), rad."""
     w = robot.arrays()
     theta = w.theta.copy()
-    theta[np.array([k == "steered" for k in w.kind])] = steer
+    theta[w.steered] = steer
     return Kinematics.of(robot, theta)
 
 
@@ -105,8 +105,7 @@ def mobility(robot: Robot) -> Mobility:
     """The mobility indices at the robot's mounting (and zero-steering) angles."""
     w = robot.arrays()
     _, S = system(w)
-    steered = [k for k in w.kind if k in ("fixed", "steered")]
-    S_steered = S[np.array([k == "steered" for k in steered], bool)] if len(steered) else S
+    S_steered = S[w.steered[w.sliding]]
 
     def rank(A: np.ndarray) -> int:
         return int(np.linalg.matrix_rank(A, tol=RANK_TOL * max(1.0, float(np.abs(A).max())))) if A.size else 0
@@ -125,7 +124,7 @@ def castor_swivel(w: WheelArrays, twist: np.ndarray, dt: float, initial: np.ndar
     (log2 N array passes), so there is no loop per step. ``initial`` defaults to the
     castors' mounting angles theta. A castor with d = 0 points along v_p at once.
     """
-    castor = np.array([k == "castor" for k in w.kind])
+    castor = w.castor
     zeta = np.asarray(twist, float).reshape(-1, 3)
     start = w.theta[castor] if initial is None else np.asarray(initial, float)
     if not castor.any() or len(zeta) == 0:

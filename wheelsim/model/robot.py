@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import Enum
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -32,7 +33,36 @@ def _not_tiny(value: float) -> float:
     return value
 
 
-WheelType = Literal["roller", "fixed", "steered", "castor"]
+class WheelKind(str, Enum):
+    """What a wheel's contact does (DESIGN's wheel types; Siegwart & Nourbakhsh sec. 3.2.3).
+
+    A ``str`` enum, so it reads and prints as the word in the robot file.
+    """
+
+    ROLLER = "roller"
+    """The seed's wheel: rolls along x_c, its rollers at phi let it slide (phi = 0: omni)."""
+    FIXED = "fixed"
+    """A standard wheel: rolls along x_c and cannot slide across it."""
+    STEERED = "steered"
+    """A fixed wheel whose angle theta is set by steering (swerve module, car front wheel)."""
+    CASTOR = "castor"
+    """Passive, its contact trailing its swivel axis by d; no constraint on the body."""
+
+    def __str__(self) -> str:
+        return self.value
+
+    @property
+    def slides(self) -> bool:
+        """True when the wheel has a sliding constraint (its ydot_c must be 0)."""
+        return self in (WheelKind.FIXED, WheelKind.STEERED)
+
+    @property
+    def can_drive(self) -> bool:
+        """False for castors, which never have a motor."""
+        return self is not WheelKind.CASTOR
+
+
+WheelType = WheelKind
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Length = Annotated[float, Field(ge=-MAX_SIZE, le=MAX_SIZE, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, le=MAX_SIZE, allow_inf_nan=False), AfterValidator(_not_tiny)]
@@ -62,8 +92,9 @@ class Wheel(BaseModel):
     model_config = _STRICT
 
     name: Name = Field(description="unique wheel name (letters, digits, - and _); names CSV columns")
-    type: WheelType = Field("roller", description="roller (the seed's model), fixed, steered or castor")
-    driven: bool = Field(True, description="false for a wheel without a motor (no rolling equation)")
+    type: WheelKind = Field(WheelKind.ROLLER, strict=False,
+                            description="roller (the seed's model), fixed, steered or castor")
+    driven: bool = Field(True, description="false for a wheel without a motor (no rolling equation); castors never are")
     a: Positive = Field(description="wheel radius, m")
     theta: Finite = Field(0.0, description="drive-axis angle from body x, CCW positive, in angle_unit "
                                            "(a steered wheel's angle at rest)")
@@ -76,11 +107,19 @@ class Wheel(BaseModel):
         default=None, validate_default=True, description="castor offset from swivel axis to contact point, m")
     width: Positive | None = Field(None, description="drawn wheel width, m (default 0.4 a)")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _castors_undriven(cls, data: Any) -> Any:
+        # A castor has no motor: undriven by construction, so no consumer has to exclude it.
+        if isinstance(data, dict) and data.get("type") in (WheelKind.CASTOR, "castor") and "driven" not in data:
+            return {**data, "driven": False}
+        return data
+
     @field_validator("phi")
     @classmethod
     def _phi_for_rollers_only(cls, value: float | None, info: ValidationInfo) -> float | None:
-        kind = info.data.get("type", "roller")
-        if kind == "roller":
+        kind = info.data.get("type", WheelKind.ROLLER)
+        if kind is WheelKind.ROLLER:
             return 0.0 if value is None else value
         if value is not None:
             raise PydanticCustomError("wheel_type", f"a {kind} wheel has no rollers; remove phi")
@@ -89,16 +128,15 @@ class Wheel(BaseModel):
     @field_validator("driven")
     @classmethod
     def _castors_are_passive(cls, value: bool, info: ValidationInfo) -> bool:
-        # runs only when 'driven' is written: a castor's default is simply not driven
-        if value and info.data.get("type") == "castor":
+        if value and info.data.get("type") is WheelKind.CASTOR:
             raise PydanticCustomError("wheel_type", "a castor has no motor; remove 'driven: true'")
         return value
 
     @field_validator("d")
     @classmethod
     def _offset_for_castors_only(cls, value: float | None, info: ValidationInfo) -> float | None:
-        kind = info.data.get("type", "roller")
-        if kind == "castor":
+        kind = info.data.get("type", WheelKind.ROLLER)
+        if kind is WheelKind.CASTOR:
             if value is None:
                 raise PydanticCustomError("missing", "a castor needs its offset d (m, swivel axis to contact)")
             return value
@@ -189,7 +227,7 @@ class Robot(BaseModel):
                     "at 90 degrees the rollers are parallel to the drive direction and the wheel cannot push",
                     {"path": ("wheels", i, "phi"), "phi": wheel.phi, "unit": self.angle_unit,
                      "limit": "90" if self.angle_unit == "deg" else "pi/2"})
-        driven_dy = [w.dy for w in self.wheels if w.driven and w.type != "castor"]
+        driven_dy = [w.dy for w in self.wheels if w.driven]
         if self.skid is not None and not (any(y > 0 for y in driven_dy) and any(y < 0 for y in driven_dy)):
             raise PydanticCustomError("skid_sides", "a skid model needs driven wheels on both sides (dy > 0 and dy < 0)",
                                       {"path": ("skid",)})
@@ -200,32 +238,62 @@ class Robot(BaseModel):
         return tuple(w.name for w in self.wheels)
 
     def arrays(self) -> WheelArrays:
-        """The wheels as plain numpy arrays in SI units and radians, for kinematics."""
+        """The wheels as plain numpy arrays (n,) in SI units and radians, for kinematics."""
         rad = np.deg2rad if self.angle_unit == "deg" else np.asarray
         ws = self.wheels
         return WheelArrays(
             names=self.wheel_names,
             kind=tuple(w.type for w in ws),
-            driven=np.array([w.driven and w.type != "castor" for w in ws], dtype=bool),
             a=np.array([w.a for w in ws], dtype=float),
             theta=np.asarray(rad(np.array([w.theta for w in ws], dtype=float)), dtype=float),
             dx=np.array([w.dx for w in ws], dtype=float),
             dy=np.array([w.dy for w in ws], dtype=float),
             phi=np.asarray(rad(np.array([w.phi or 0.0 for w in ws], dtype=float)), dtype=float),
             offset=np.array([w.d or 0.0 for w in ws], dtype=float),
+            driven=np.array([w.driven for w in ws], dtype=bool),
         )
 
 
 @dataclass(frozen=True)
 class WheelArrays:
-    """A robot's wheels as arrays of shape (n,), SI units, angles in radians (body frame B)."""
+    """A robot's wheels as arrays, SI units, angles in radians (body frame B).
+
+    ``a``, ``theta``, ``dx``, ``dy``, ``phi`` and ``offset`` are (n,) for one robot or
+    (B, n) for a batch of B robots of one layout. The names, kinds and masks (n,) are
+    shared by every member, computed once here.
+    """
 
     names: tuple[str, ...]
-    kind: tuple[str, ...]
-    driven: np.ndarray
+    kind: tuple[WheelKind, ...]
     a: np.ndarray
     theta: np.ndarray
     dx: np.ndarray
     dy: np.ndarray
     phi: np.ndarray
     offset: np.ndarray
+    driven: np.ndarray
+    """(n,) bool: the wheel has a motor (a rolling row in M). Castors never do."""
+
+    def mask(self, *kinds: WheelKind) -> np.ndarray:
+        """(n,) bool: the wheels of any of these kinds."""
+        return np.array([k in kinds for k in self.kind], dtype=bool)
+
+    @property
+    def sliding(self) -> np.ndarray:
+        """(n,) bool: wheels with a sliding constraint (fixed and steered): the rows of S."""
+        return np.array([k.slides for k in self.kind], dtype=bool)
+
+    @property
+    def steered(self) -> np.ndarray:
+        """(n,) bool: steered wheels, whose theta is a steering angle."""
+        return self.mask(WheelKind.STEERED)
+
+    @property
+    def castor(self) -> np.ndarray:
+        """(n,) bool: castors."""
+        return self.mask(WheelKind.CASTOR)
+
+    @property
+    def roller(self) -> np.ndarray:
+        """(n,) bool: roller wheels (their phi counts)."""
+        return self.mask(WheelKind.ROLLER)

@@ -83,6 +83,8 @@ def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: 
     elif kind == "less_than_equal":
         message = f"must be at most {err['ctx']['le']}, got {_show(value)}"
         hint = "lengths are in metres; wheelsim models robots up to 10 km across"
+    elif kind == "enum":
+        message = f"{_show(value)} is not one of {err['ctx']['expected']}"
     elif kind == "literal_error":
         message = f"{_show(value)} is not one of {err['ctx']['expected']}"
     elif kind == "too_short" and path == ("wheels",):

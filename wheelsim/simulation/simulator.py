@@ -112,7 +112,7 @@ def _simulate(robot: Robot | str | os.PathLike[str], omega: Any, twist: Any, sch
     kin = Kinematics.of(rob)
     if omega is not None:
         kin.require_driven()
-    drive = Drive(rob) if any(w.type == "steered" for w in rob.wheels) else None
+    drive = Drive(rob) if rob.arrays().steered.any() else None
     if steer is not None and (drive is None or omega is None):
         raise OptionError("steering angles go with wheel speeds of a robot with steered wheels"
                           if drive is not None else f"robot {rob.name!r} has no steered wheels", source="--steer")
@@ -238,7 +238,7 @@ def _with_wheel_angles(traj: Trajectory, rob: Robot, drive: Drive | None, steer:
             changes["slip"] = slip
         if traj.side_slip is not None:
             changes["side_slip"] = side
-    castors = tuple(n for n, k in zip(w.names, w.kind) if k == "castor")
+    castors = tuple(n for n, c in zip(w.names, w.castor) if c)
     if castors:
         changes.update(castor_wheels=castors, swivel=castor_swivel(w, traj.twist[:-1], dt))
     return dataclasses.replace(traj, **changes) if changes else traj
