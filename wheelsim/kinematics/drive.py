@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.robot import Robot
-from .jacobian import FEASIBLE_TOL, Kinematics, least_squares_map, system
+from .jacobian import FEASIBLE_TOL, Kinematics, forward_map, system
 from .steering import steering_angles
 
 
@@ -46,10 +46,9 @@ class Drive:
         theta = np.broadcast_to(self.arrays.theta, (len(unique), len(self.arrays.theta))).copy()
         theta[:, self._mask] = unique
         M, S = system(self.arrays, theta)
-        if len(unique) == 1:  # constant steering: the exact single-system path
-            W = least_squares_map(np.vstack([M[0], S[0]]))[None, :, : M.shape[1]]
-        else:  # one batched pseudo-inverse for all distinct steerings (no loop per step)
-            W = np.linalg.pinv(np.concatenate([M, S], axis=1))[:, :, : M.shape[1]]
+        # one stacked least-squares map for all distinct steerings (no loop per step)
+        w = self.arrays
+        W = forward_map(M, S, np.broadcast_to(w.a[w.driven], M.shape[:-1]), np.broadcast_to(w.a[w.sliding], S.shape[:-1]))
         return M, S, W, index.reshape(-1)
 
     def twist_of(self, omega: np.ndarray, steer: np.ndarray | None = None) -> np.ndarray:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import KinematicsError
+from ..model.batch import RobotBatch
 from ..model.robot import Robot, WheelArrays
 
 RANK_TOL = 1e-10
@@ -79,44 +80,80 @@ def system(w: WheelArrays, theta: np.ndarray | None = None) -> tuple[np.ndarray,
 
 
 def least_squares_map(A: np.ndarray) -> np.ndarray:
-    """pinv(A) (3, p) for a stack of rows A (p, 3).
+    """pinv(A) (..., 3, p) for stacks of rows A (..., p, 3): the one builder of W.
 
-    With full column rank and a modest condition number the normal equations are solved
-    instead: for the seed's robots they give W's closed-form entries to the last bit that
-    floating point allows (pinv's SVD leaves 3e-16 residue, which would show as a yaw rate
-    of 2e-16 rad/s in a pure strafe).
+    Singular values below :data:`RANK_TOL` times the largest count as zero, the tolerance
+    :func:`analyze` counts rank with, so a direction ``info`` calls lost is one the simulator
+    never produces. Where A's columns are mutually orthogonal in floating point (A^T A
+    diagonal: the seed's robots, symmetric mecanum, omni and differential layouts), the
+    pseudo-inverse is exactly ``A^T / |c_j|^2`` row by row (pinv of orthogonal columns), and
+    that closed form is used: it gives W's entries to the last bit (0.075, not
+    0.07499999999999998), where an SVD leaves ~1e-16 residue. Otherwise numpy's SVD-based
+    pinv (never the normal equations, which square the condition number).
     """
-    if A.size == 0:
-        return np.zeros((3, 0))
-    if np.linalg.matrix_rank(A) == 3 and np.linalg.cond(A) < 1e3:
-        return np.linalg.solve(A.T @ A, A.T)
-    return np.linalg.pinv(A)
+    A = np.asarray(A, dtype=float)
+    out_shape = A.shape[:-2] + (3, A.shape[-2])
+    if A.shape[-2] == 0:
+        return np.zeros(out_shape)
+    gram = np.swapaxes(A, -1, -2) @ A                                # (..., 3, 3)
+    diag = np.diagonal(gram, axis1=-2, axis2=-1)                      # |c_j|^2
+    orthogonal = np.all((gram == 0) | np.eye(3, dtype=bool), axis=(-2, -1))
+    # singular values of orthogonal columns are the column norms: the same cutoff as pinv's
+    keep = diag > (RANK_TOL ** 2) * np.max(diag, axis=-1, keepdims=True)
+    closed = np.where(keep, 1.0 / np.where(keep, diag, 1.0), 0.0)[..., :, None] * np.swapaxes(A, -1, -2)
+    if np.all(orthogonal):
+        return closed
+    general = np.linalg.pinv(A, rcond=RANK_TOL)
+    return np.where(orthogonal[..., None, None], closed, general)
+
+
+def forward_map(rolling: np.ndarray, sliding: np.ndarray, a_rolling: np.ndarray, a_sliding: np.ndarray) -> np.ndarray:
+    """W (..., 3, n) from the rolling rows (..., n, 3) and sliding rows (..., k, 3) of a wheel set.
+
+    Least squares over all rows (sliding rows ask for zero). Where all these wheels share one
+    radius (per batch member), it is factored out first, so the seed's W = (a/4)[...] comes
+    out exact: the rows times a are small integers and l, d.
+    """
+    rows = np.concatenate([rolling, sliding], axis=-2)
+    radius = np.concatenate([a_rolling, a_sliding], axis=-1)
+    if radius.shape[-1] == 0:
+        return np.zeros(rolling.shape[:-2] + (3, rolling.shape[-2]))
+    first = radius[..., :1]
+    common = np.where(np.all(radius == first, axis=-1, keepdims=True), first, 1.0)   # (..., 1)
+    W = least_squares_map(rows * common[..., None])[..., :, : rolling.shape[-2]]
+    return W * common[..., None]
 
 
 def skid_maps(w: WheelArrays, track_factor: float | None, y_left: float | None, y_right: float | None,
               x_icr: float) -> tuple[np.ndarray, np.ndarray]:
-    """M (n, 3) and W (3, n) of a skid-steer moving as a differential drive of its tracks.
+    """M (..., n, 3) and W (..., 3, n) of a skid-steer moving as a differential drive of its tracks.
 
     The driven wheels with dy > 0 form the left track, dy < 0 the right; each track's rim
     speed is the mean of a omega over its wheels. With ``track_factor`` k the ICRs are at
     y = k * (mean dy of each side), x = 0; else at (x_icr, y_left) and (x_icr, y_right).
+    Arrays of ``w`` may carry a leading batch axis.
     """
-    dy, a = w.dy[w.driven], w.a[w.driven]
+    dy, a = w.dy[..., w.driven], w.a[..., w.driven]
     left, right = dy > 0, dy < 0
+    n_left = np.maximum(left.sum(axis=-1, keepdims=True), 1)
+    n_right = np.maximum(right.sum(axis=-1, keepdims=True), 1)
     if track_factor is not None:
-        y_l, y_r, x = track_factor * float(dy[left].mean()), track_factor * float(dy[right].mean()), 0.0
-    else:
-        y_l, y_r, x = float(y_left), float(y_right), float(x_icr)  # type: ignore[arg-type]
-    M = np.zeros((len(dy), 3))
-    M[:, 0] = 1.0 / a
-    M[left, 2], M[right, 2] = -y_l / a[left], -y_r / a[right]
+        y_l = track_factor * np.where(left, dy, 0.0).sum(axis=-1, keepdims=True) / n_left
+        y_r = track_factor * np.where(right, dy, 0.0).sum(axis=-1, keepdims=True) / n_right
+        x = np.zeros_like(y_l)
+    elif y_left is not None and y_right is not None:
+        y_l, y_r, x = (np.full(dy.shape[:-1] + (1,), float(v)) for v in (y_left, y_right, x_icr))
+    else:  # a validated Skid has one model or the other
+        raise KinematicsError("a skid model needs track_factor, or y_left and y_right")
+    M = np.zeros(dy.shape + (3,))
+    M[..., 0] = 1.0 / a
+    M[..., 2] = np.where(left, -y_l, np.where(right, -y_r, 0.0)) / a
     # rim speed of each track as a row over omega: v_L = sum(a omega over left) / n_left
-    v_left = np.where(left, a / max(int(left.sum()), 1), 0.0)
-    v_right = np.where(right, a / max(int(right.sum()), 1), 0.0)
+    v_left = np.where(left, a / n_left, 0.0)
+    v_right = np.where(right, a / n_right, 0.0)
     span = y_l - y_r
     r = (v_right - v_left) / span
-    W = np.stack([(v_right * y_l - v_left * y_r) / span, -x * r, r])
-    M[:, 1] = 0.0
+    W = np.stack([(v_right * y_l - v_left * y_r) / span, -x * r, r], axis=-2)
     return M, W
 
 
@@ -150,6 +187,18 @@ def _rref(B: np.ndarray) -> np.ndarray:
         row += 1
     B[np.abs(B) < 1e-13] = 0.0
     return B
+
+
+def apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Rows x (..., c) through a matrix A (r, c), or through a stack A (B, r, c) with x (B, ..., c)."""
+    if A.ndim == 2:
+        return x @ A.T
+    lead = x.ndim - 2  # axes between the batch axis and the vector
+    if lead < 0:
+        raise KinematicsError(f"a batch of {A.shape[0]} needs values of shape ({A.shape[0]}, ..., {A.shape[-1]}), "
+                              f"got {x.shape}")
+    axes = "xyzw"[:lead]
+    return np.einsum(f"bij,b{axes}j->b{axes}i", A, x)
 
 
 def describe(vector: np.ndarray, names: tuple[str, ...] = AXES) -> str:
@@ -191,26 +240,31 @@ class Kinematics:
     length: float
 
     @classmethod
-    def of(cls, robot: Robot, theta: np.ndarray | None = None) -> Kinematics:
+    def of(cls, robot: Robot | RobotBatch, theta: np.ndarray | None = None) -> Kinematics:
+        """The Jacobians of a robot ((n, 3) M) or of a batch ((B, n, 3) M, (B, 3, n) W).
+
+        ``theta`` (n,) or (B, n), rad, replaces the mounting angles (steered wheels at a
+        steering angle).
+        """
         w = robot.arrays()
         M, S = system(w, theta)
         if not (np.isfinite(M).all() and np.isfinite(S).all()):  # a validated Robot cannot get here
-            raise KinematicsError(f"robot {robot.name!r}: the wheel matrix has non-finite entries",
+            raise KinematicsError(f"robot {robot.robot.name if isinstance(robot, RobotBatch) else robot.name!r}: "
+                                  "the wheel matrix has non-finite entries",
                                   hint="wheel radii, positions and roller angles must be moderate numbers")
-        rows = np.vstack([M, S])
-        radius = np.concatenate([w.a[w.driven], w.a[w.sliding]])
-        if len(radius) and np.all(radius == radius[0]):
-            # One radius for all: factor it out, so the seed's W = (a/4)[...] comes out exact
-            # (0.075, not 0.07499999999999998 from inverting rows of 1/0.3).
-            W = radius[0] * least_squares_map(rows * radius[0])[:, : len(M)]
-        else:
-            W = least_squares_map(rows)[:, : len(M)]
-        if robot.skid is not None:
-            M, W = skid_maps(w, robot.skid.track_factor, robot.skid.y_left, robot.skid.y_right, robot.skid.x_icr)
+        W = forward_map(M, S, w.a[..., w.driven], w.a[..., w.sliding])
+        layout = robot.robot if isinstance(robot, RobotBatch) else robot
+        if layout.skid is not None:
+            M, W = skid_maps(w, layout.skid.track_factor, layout.skid.y_left, layout.skid.y_right, layout.skid.x_icr)
         sliding = tuple(n for n, s in zip(w.names, w.sliding) if s)
         length = float(np.sqrt(np.mean(w.dx**2 + w.dy**2))) or float(np.mean(w.a))
         driven = tuple(n for n, d in zip(w.names, w.driven) if d)
-        return cls(robot.name, driven, sliding, M, S, W, length)
+        return cls(layout.name, driven, sliding, M, S, W, length)
+
+    @property
+    def batched(self) -> bool:
+        """True when M is (B, n, 3): the Jacobians of a RobotBatch."""
+        return self.M.ndim == 3
 
     def require_driven(self) -> None:
         """Raise KinematicsError when there are no wheel speeds to give (no driven wheel)."""
@@ -221,37 +275,58 @@ class Kinematics:
     def forward(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Wheel speeds (..., n) rad/s -> twist (..., 3), rolling slip (..., n), side slip (..., k).
 
-        Rolling slip is omega - M zeta: what each wheel's speed asks beyond the motion it
-        gets; side slip is S zeta. Both are rad/s and zero when the wheels agree.
+        For a batch, omega is (B, ..., n). Rolling slip is omega - M zeta: what each wheel's
+        speed asks beyond the motion it gets; side slip is S zeta. Both are rad/s and zero
+        when the wheels agree. Raises KinematicsError for a wrong shape or non-finite speeds.
         """
-        omega = np.asarray(omega, float)
-        zeta = omega @ self.W.T
-        return zeta, omega - zeta @ self.M.T, zeta @ self.S.T
+        omega = self._rows(omega, len(self.wheels), "omega", "wheel speeds (rad/s), one per driven wheel")
+        zeta = apply(self.W, omega)
+        return zeta, omega - apply(self.M, zeta), apply(self.S, zeta)
+
+    def _rows(self, value: object, width: int, name: str, what: str) -> np.ndarray:
+        """value as finite floats (..., width) (for a batch (B, ..., width)), or a KinematicsError."""
+        try:
+            x = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise KinematicsError(f"expected {what}, got {type(value).__name__}", source=name) from None
+        least = 2 if self.batched else 1
+        if x.ndim < least or x.shape[-1] != width or (self.batched and x.shape[0] != self.M.shape[0]):
+            lead = f"({self.M.shape[0]}, ..., {width})" if self.batched else f"({width},) or (N, {width})"
+            raise KinematicsError(f"expected {what}: shape {lead}, got {x.shape}", source=name)
+        if not np.all(np.isfinite(x)):
+            raise KinematicsError("values must be finite", source=name)
+        return x
 
     def inverse(self, twist: np.ndarray) -> np.ndarray:
-        """Body twist (3,) or (N, 3) -> wheel speeds (..., n), refusing what the robot cannot do.
+        """Body twist (..., 3) -> wheel speeds (..., n), refusing what the robot cannot do.
 
-        Raises KinematicsError naming the lost (null(M)) or forbidden (sliding) direction.
+        For a batch, twist is (B, ..., 3). Raises KinematicsError naming the lost (null(M))
+        or forbidden (sliding) direction of the first twist the robot cannot make.
         """
-        zeta = np.asarray(twist, float)
+        zeta = self._rows(twist, 3, "twist", "a body twist (u m/s, v m/s, r rad/s)")
         # The test runs on zeta / s with s = max(1, max |zeta|): the same inequality as
         # |residual| > tol (1 + |zeta|), without overflow for a twist of 1e300.
         scale = np.maximum(1.0, np.max(np.abs(zeta), axis=-1, keepdims=True, initial=0.0))
         unit = zeta / scale
-        residual = unit - (unit @ self.M.T) @ self.W.T
+        residual = unit - apply(self.W, apply(self.M, unit))
         bound = FEASIBLE_TOL * (1.0 / scale[..., 0] + np.linalg.norm(unit, axis=-1))
         bad = np.linalg.norm(residual, axis=-1) > bound
         if np.any(bad):
-            k = int(np.argmax(bad)) if zeta.ndim > 1 else ...
-            raise self._refusal(zeta[k], unit[k], residual[k], float(scale[k][0]))
+            k = np.unravel_index(int(np.argmax(bad)), bad.shape)
+            member = self if not self.batched else self.member(int(k[0]))
+            raise member._refusal(zeta[k], unit[k], residual[k], float(scale[k][0]))
         with np.errstate(over="ignore", invalid="ignore"):
-            omega = zeta @ self.M.T
+            omega = apply(self.M, zeta)
         if not np.all(np.isfinite(omega)):
-            first_bad = zeta[np.argmax(~np.all(np.isfinite(omega), axis=-1))] if zeta.ndim > 1 else zeta
+            k = np.unravel_index(int(np.argmax(~np.all(np.isfinite(omega), axis=-1))), omega.shape[:-1])
             raise KinematicsError(
-                f"robot {self.robot!r}: twist ({', '.join(f'{x:g}' for x in first_bad)}) needs wheel speeds "
-                f"too large for floating point", hint="give a twist of physical size (m/s, rad/s)")
+                f"robot {self.robot!r}: twist ({', '.join(f'{x:g}' for x in zeta[k])}) needs wheel speeds "
+                f"too large for floating point", source="twist", hint="give a twist of physical size (m/s, rad/s)")
         return omega
+
+    def member(self, i: int) -> Kinematics:
+        """The Kinematics of member i of a batch."""
+        return Kinematics(self.robot, self.wheels, self.sliding_wheels, self.M[i], self.S[i], self.W[i], self.length)
 
     def _refusal(self, zeta: np.ndarray, unit: np.ndarray, residual: np.ndarray, scale: float) -> KinematicsError:
         """The refusal of twist ``zeta`` = ``scale * unit``; ``residual`` is unit's unreachable part."""
