@@ -77,3 +77,12 @@ class OutputError(WheelsimError):
 
 class ExportError(WheelsimError):
     """A robot that a target format (a ros2_controllers controller, a URDF import) cannot express."""
+
+
+class ErrorFileError(WheelsimError):
+    """An odometry error file (tolerances, encoders, slip) that cannot be read, validated or
+    matched to its robot."""
+
+
+class LogFileError(WheelsimError):
+    """An encoder log (CSV of time and wheel angles, ticks or speeds) that cannot be used."""

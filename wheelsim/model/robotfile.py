@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import difflib
 import os
+from collections.abc import Callable
 from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import RobotFileError
+from ..errors import RobotFileError, WheelsimError
 from .robot import Body, Robot, Skid, Wheel
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
@@ -38,8 +39,19 @@ def parse_robot(text: str, source: str = "<robot>") -> Robot:
         raise _translate(exc, data, lines, source) from None
 
 
-def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: str) -> RobotFileError:
+def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: str) -> WheelsimError:
     """The first pydantic error as one RobotFileError with field path, line and a hint."""
+    return translate(exc, data, lines, source)
+
+
+def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: str,
+              error: type[WheelsimError] = RobotFileError,
+              known_at: Callable[[Path], set[str]] | None = None) -> WheelsimError:
+    """The first pydantic error of any YAML file's model as one ``error`` (field path, line, hint).
+
+    ``known_at(path)`` gives the keys allowed in the mapping that holds ``path``, for the
+    did-you-mean of an unknown key; by default the robot file's models.
+    """
     errors = exc.errors(include_url=False)
     # A misspelt key also makes the right one missing: report the misspelling, it is the cause.
     err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
@@ -47,9 +59,9 @@ def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: 
     kind, value, hint = err["type"], err.get("input"), None
     message = err["msg"]
     if kind == "extra_forbidden":
-        known = _FIELDS[_model_at(path)]
-        key, model = str(path[-1]), _model_at(path)
-        close = _did_you_mean(key, known)
+        known = _FIELDS[_model_at(path)] if known_at is None else known_at(path)
+        key, model = str(path[-1]), _model_at(path) if known_at is None else ""
+        close = did_you_mean(key, known)
         message = f"unknown key {key!r}"
         hint = f"did you mean {close[0]!r}?" if close else "known keys: " + ", ".join(sorted(known))
         if model == "wheel" and key in _FIELDS["robot"] - known:
@@ -59,7 +71,7 @@ def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: 
     elif kind == "missing":
         if message == "Field required":
             message = f"required key {path[-1]!r} is missing"
-        hint = _MISSING_HINTS.get(str(path[-1]))
+        hint = _MISSING_HINTS.get(str(path[-1])) if known_at is None else None
     elif kind == "string_pattern_mismatch":
         message = f"{value!r} is not a plain name"
         hint = "use letters, digits, '-' and '_' only (1 to 64); names become file names and CSV columns"
@@ -97,8 +109,7 @@ def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: 
             name = wheels[path[1]].get("name")
             if isinstance(name, str) and path[2:] != ("name",):
                 message = f"(wheel {name!r}) {message}"
-    return RobotFileError(message, source=source, field=field_name(path) or None,
-                          line=line_of(lines, path), hint=hint)
+    return error(message, source=source, field=field_name(path) or None, line=line_of(lines, path), hint=hint)
 
 
 _SYNONYMS = {"radius": "a", "r": "a", "x": "dx", "y": "dy", "angle": "theta", "roller": "phi",
@@ -114,7 +125,7 @@ _MISSING_HINTS = {
 }
 
 
-def _did_you_mean(key: str, known: set[str]) -> list[str]:
+def did_you_mean(key: str, known: set[str]) -> list[str]:
     """The known key a mistyped ``key`` most likely meant: a synonym ('radius' -> 'a'), a
     near spelling of a key or of a synonym ('rdius' -> 'a'), else nothing."""
     synonyms = {word: target for word, target in _SYNONYMS.items() if target in known}

@@ -1,0 +1,162 @@
+"""Error files and encoder logs: what they mean, and clean one-line refusals of bad ones.
+
+A clean refusal (as in tests/test_bad_inputs.py): exit 1, one ``wheelsim: error:`` line on
+stderr naming the file, the field and the line, no traceback, nothing on stdout, no output.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from wheelsim.errors import ErrorFileError, LogFileError
+from wheelsim.model.robotfile import load_robot
+from wheelsim.odometry.errorfile import load_errors, parse_errors
+from wheelsim.odometry.logfile import read_log
+
+from tests.cli_helpers import ROBOTS
+
+
+def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    from wheelsim.cli import main
+
+    before = signal.getsignal(signal.SIGTERM)
+    code: Any = 0
+    try:
+        main(args)
+    except SystemExit as exc:
+        code = exc.code
+    finally:
+        signal.signal(signal.SIGTERM, before)
+    out, err = capsys.readouterr()
+    return int(code or 0), out, err
+
+
+def assert_refused(code: int, out: str, err: str, *needles: str) -> None:
+    assert code == 1, err
+    assert "Traceback" not in err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("wheelsim: error: "), err
+    for needle in needles:
+        assert needle in lines[0], (needle, lines[0])
+    assert out == ""
+
+
+# --------------------------------------------------------------------------------------
+# the error file
+
+
+def test_error_file_means_what_design_says() -> None:
+    """`all` reaches every wheel, a name overrides it per parameter, a number is a sigma,
+    angles are in the robot's unit (degrees here) and come out in radians."""
+    robot = load_robot(ROBOTS / "differential.yaml")
+    tol = parse_errors("seed: 3\nwheels:\n  all: {a: 0.0002, dy: 0.001}\n"
+                       "  left: {a: {bias: 0.0005, sigma: 0.0001}, theta: 2}\n"
+                       "encoders: {ticks_per_rev: 1000, noise: 0.5}\nslip: {k: 1.0e-4}\n").resolve(robot)
+    a, theta, dx, dy = 0, 1, 2, 3
+    assert tol.bias[a].tolist() == [0.0005, 0.0]
+    assert tol.sigma[a].tolist() == [0.0001, 0.0002]
+    assert tol.sigma[dy].tolist() == [0.001, 0.001]
+    assert tol.sigma[theta, 0] == pytest.approx(2 * math.pi / 180)
+    assert tol.sigma[dx].tolist() == [0.0, 0.0]
+    assert tol.tick == pytest.approx(2 * math.pi / 1000) and tol.noise == 0.5 and tol.k == 1e-4
+
+
+BAD_ERRORS = [
+    ("sed: 1\n", ["errors.yaml:1", "sed", "did you mean 'seed'"]),
+    ("wheels:\n  all: {radius: 0.1}\n", ["errors.yaml:2", "wheels.all.radius", "did you mean 'a'"]),
+    ("wheels:\n  left:\n    a: {bias: 0, sigmaa: 1}\n", ["errors.yaml:3", "wheels.left.a.sigmaa", "'sigma'"]),
+    ("wheels:\n  lft: {a: 0.1}\n", ["errors.yaml:2", "wheels.lft", "no wheel 'lft'", "did you mean 'left'"]),
+    ("wheels:\n  left: {a: -0.001}\n", ["errors.yaml:2", "wheels.left.a.sigma", "at least 0", "bias"]),
+    ("wheels:\n  left: {a: fast}\n", ["errors.yaml:2", "wheels.left.a", "bias", "sigma"]),
+    ("encoders: {noise: 1}\n", ["errors.yaml:1", "encoders.noise", "ticks_per_rev"]),
+    ("encoders: {ticks_per_rev: 0}\n", ["errors.yaml:1", "encoders.ticks_per_rev", "greater than 0"]),
+    ("encoders: {ticks_per_rev: 10.5}\n", ["encoders.ticks_per_rev", "whole number"]),
+    ("slip: {k: .nan}\n", ["errors.yaml:1", "slip.k", "finite"]),
+    ("- 1\n- 2\n", ["errors.yaml:1", "mapping"]),
+    ("wheels: {left: {a: 0.1}\n", ["errors.yaml", "YAML syntax"]),
+]
+
+
+@pytest.mark.parametrize("text,needles", BAD_ERRORS, ids=[t.split(":")[0].strip() + str(i) for i, (t, _) in
+                                                           enumerate(BAD_ERRORS)])
+def test_bad_error_file_is_one_line(text: str, needles: list[str], tmp_path: Path) -> None:
+    path = tmp_path / "errors.yaml"
+    path.write_text(text)
+    with pytest.raises(ErrorFileError) as exc:
+        load_errors(path).resolve(load_robot(ROBOTS / "differential.yaml"))
+    line = str(exc.value)
+    assert "\n" not in line and line.startswith(str(path))
+    for needle in needles:
+        assert needle in line, (needle, line)
+
+
+def test_phi_of_a_wheel_without_rollers_is_refused() -> None:
+    robot = load_robot(ROBOTS / "swerve.yaml")
+    with pytest.raises(ErrorFileError, match="no rollers") as exc:
+        parse_errors("wheels:\n  front_left: {phi: 1}\n", "e.yaml").resolve(robot)
+    assert exc.value.line == 2 and exc.value.field == "wheels.front_left.phi"
+    tol = parse_errors("wheels:\n  all: {phi: 1, a: 0.001}\n", "e.yaml").resolve(robot)  # `all` skips them
+    assert not tol.sigma[4].any() and tol.sigma[0].all()
+
+
+# --------------------------------------------------------------------------------------
+# encoder logs
+
+
+def _write(path: Path, header: str, rows: list[list[float]]) -> Path:
+    path.write_text(header + "\n" + "".join(",".join(repr(float(v)) for v in row) + "\n" for row in rows))
+    return path
+
+
+BAD_LOGS = [
+    ("t,angle_left,angle_right", [[0, 0, 0], [0.2, 1, 1], [0.1, 2, 2]], [],
+     ["log.csv:4", "t", "time does not increase"]),
+    ("t,angle_left,angle_right", [[0, 0, 0], [0.1, 1, 1], [0.1, 2, 2]], [], ["log.csv:4", "time does not increase"]),
+    ("t,angle_left", [[0, 0], [0.1, 1]], [], ["log.csv:1", "angle_right"]),
+    ("t,angle_left,omega_right", [[0, 0, 0], [0.1, 1, 1]], [], ["log.csv:1", "mixed"]),
+    ("t,angle_left,angle_rihgt", [[0, 0, 0], [0.1, 1, 1]], [], ["log.csv:1", "angle_rihgt", "angle_right"]),
+    ("angle_left,angle_right", [[0, 0], [1, 1]], [], ["log.csv:1", "'t'"]),
+    ("t,ticks_left,ticks_right", [[0, 65530, 100], [0.1, 3, 200]], ["--ticks-per-rev", "1000"],
+     ["log.csv:3", "ticks_left", "16-bit", "--counter-bits 16"]),
+    ("t,ticks_left,ticks_right", [[0, 4294967290, 100], [0.1, 3, 200]], ["--ticks-per-rev", "1000"],
+     ["log.csv:3", "ticks_left", "32-bit", "--counter-bits 32"]),
+    ("t,ticks_left,ticks_right", [[0, 70000, 100], [0.1, 70001, 200]],
+     ["--ticks-per-rev", "1000", "--counter-bits", "16"], ["log.csv:2", "ticks_left", "16-bit"]),
+    ("t,ticks_left,ticks_right", [[0, 1.5, 100], [0.1, 3, 200]], ["--ticks-per-rev", "1000"],
+     ["log.csv:2", "whole number"]),
+    ("t,ticks_left,ticks_right", [[0, 1, 100], [0.1, 3, 200]], [], ["--ticks-per-rev"]),
+    ("t,angle_left,angle_right", [[0, 0, 0]], [], ["at least two rows"]),
+]
+
+
+@pytest.mark.parametrize("header,rows,extra,needles", BAD_LOGS, ids=[str(i) for i in range(len(BAD_LOGS))])
+def test_bad_log_is_one_line(header: str, rows: list[list[float]], extra: list[str], needles: list[str],
+                             tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    log = _write(tmp_path / "log.csv", header, rows)
+    code, out, err = run_main(["odometry", str(ROBOTS / "differential.yaml"), "--log", str(log), *extra,
+                               "--out", str(tmp_path / "out")], capsys)
+    assert_refused(code, out, err, *needles)
+    assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
+
+
+def test_log_refusals_name_a_bad_cell(tmp_path: Path) -> None:
+    (tmp_path / "log.csv").write_text("t,angle_left,angle_right\n0,0,0\n0.1,x,1\n")
+    with pytest.raises(LogFileError) as exc:
+        read_log(tmp_path / "log.csv", load_robot(ROBOTS / "differential.yaml"))
+    assert (exc.value.line, exc.value.field) == (3, "angle_left")
+
+
+def test_counters_unwrap_both_ways(tmp_path: Path) -> None:
+    """A 16-bit counter climbing through 65535 -> 0 and a signed one falling through -32768 ->
+    32767 read as the continuous counts they are (hand-unwrapped values)."""
+    rows = [[0, 65534, -32767], [0.1, 65535, -32768], [0.2, 0, 32767], [0.3, 2, 32766]]
+    log = read_log(_write(tmp_path / "log.csv", "t,ticks_left,ticks_right", rows),
+                   load_robot(ROBOTS / "differential.yaml"), counter_bits=16)
+    assert log.values[:, 0].tolist() == [65534, 65535, 65536, 65538]
+    assert log.values[:, 1].tolist() == [-32767, -32768, -32769, -32770]
+    assert np.allclose(log.increments(65536)[:, 0], np.array([1, 1, 2]) * 2 * math.pi / 65536)

@@ -1,0 +1,208 @@
+"""Encoder logs: a CSV of time and, per driven wheel, its angle, ticks or speed.
+
+    t,angle_left,angle_right              # rad, cumulative
+    t,ticks_left,ticks_right              # counter values (with ticks_per_rev)
+    t,omega_left,omega_right              # rad/s, row k held over [t_k, t_k+1) as in a run CSV
+
+Steered wheels add ``steer_<name>`` (rad, held like omega); a log with ground truth (mocap)
+adds ``x,y,psi`` (m, m, rad). Other columns (a run CSV's u, v, r, slip_...) are ignored, so a
+``wheelsim run`` CSV is a valid log. Reading is pure parsing; errors are
+:class:`~wheelsim.errors.LogFileError` naming file, line and column.
+
+Counters wrap: a 16-bit counter steps from 65535 to 0 (or 32767 to -32768). With
+``counter_bits`` the ticks are unwrapped modulo 2^bits; without it a jump of half a counter's
+range or more between two rows is refused (it is a wrap, or a wheel turning thousands of
+revolutions in one row, and either way integrating it would be silently wrong).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import LogFileError
+from ..model.robot import Robot
+from ..model.robotfile import did_you_mean
+
+KINDS = ("angle", "ticks", "omega")
+MAX_LOG_BYTES = 1 << 30
+"""Largest log read (1 GiB)."""
+COUNTER_BITS = (16, 32)
+
+
+@dataclass(frozen=True)
+class EncoderLog:
+    """An encoder log matched to a robot.
+
+    Attributes:
+        source: the file.
+        kind: ``angle``, ``ticks`` or ``omega``: what ``values`` hold.
+        wheels: the driven wheels, in file order: the columns of ``values``.
+        t: (N+1,) s, strictly increasing.
+        values: (N+1, n) angles (rad), ticks (unwrapped) or speeds (rad/s).
+        steer_wheels: the steered wheels, the columns of ``steer``.
+        steer: (N+1, m) steering angles, rad (row k held over step k), or None.
+        truth: (N+1, 3) ground-truth x, y (m), psi (rad), or None.
+    """
+
+    source: str
+    kind: str
+    wheels: tuple[str, ...]
+    t: np.ndarray
+    values: np.ndarray
+    steer_wheels: tuple[str, ...] = ()
+    steer: np.ndarray | None = None
+    truth: np.ndarray | None = None
+
+    def increments(self, ticks_per_rev: int | None = None) -> np.ndarray:
+        """(N, n) wheel angle turned over each step, rad."""
+        if self.kind == "omega":
+            return self.values[:-1] * np.diff(self.t)[:, None]
+        step = np.diff(self.values, axis=0)
+        if self.kind == "ticks":
+            if ticks_per_rev is None:
+                raise LogFileError("the log has ticks_ columns: give the encoder's ticks per revolution",
+                                   source="ticks_per_rev", hint="--ticks-per-rev N")
+            step *= 2 * math.pi / ticks_per_rev
+        return step
+
+
+def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | None = None,
+             need_truth: bool = False) -> EncoderLog:
+    """Read an encoder log for ``robot``; ``counter_bits`` (16 or 32) unwraps tick counters."""
+    source = os.fspath(path)
+    if counter_bits is not None and counter_bits not in COUNTER_BITS:
+        raise LogFileError(f"counter width must be 16 or 32 bits, got {counter_bits}", source="counter_bits")
+    header, data = _read_table(source)
+    col = {name: i for i, name in enumerate(header)}
+    if "t" not in col:
+        raise LogFileError("no 't' column (time, s)", source=source, line=1, hint="header: t,angle_<wheel>,...")
+    driven = tuple(w.name for w in robot.wheels if w.driven and w.type != "castor")
+    steered = tuple(w.name for w in robot.wheels if w.type == "steered")
+    names = set(robot.wheel_names)
+    for name in header:
+        prefix, _, wheel = name.partition("_")
+        if prefix in KINDS + ("steer",) and wheel and wheel not in names:
+            close = did_you_mean(wheel, names)
+            raise LogFileError(f"column {name!r} names no wheel of robot {robot.name!r}", source=source, line=1,
+                               hint=f"did you mean {prefix}_{close[0]}?" if close else "wheels: " + ", ".join(robot.wheel_names))
+    kinds = [k for k in KINDS if any(f"{k}_{w}" in col for w in driven)]
+    if not kinds:
+        raise LogFileError("no wheel columns: give angle_<wheel> (rad), ticks_<wheel> or omega_<wheel> (rad/s) "
+                           "for " + ", ".join(driven), source=source, line=1)
+    if len(kinds) > 1:
+        raise LogFileError(f"mixed wheel columns ({' and '.join(k + '_' for k in kinds)}): give one kind for all wheels",
+                           source=source, line=1)
+    kind = kinds[0]
+    missing = [w for w in driven if f"{kind}_{w}" not in col]
+    if missing:
+        raise LogFileError(f"no {kind}_{missing[0]} column (the log has {kind}_ columns for the other wheels)",
+                           source=source, line=1)
+    missing = [w for w in steered if f"steer_{w}" not in col]
+    if missing:
+        raise LogFileError(f"steered wheel {missing[0]!r} has no steer_{missing[0]} column (rad)", source=source,
+                           line=1, hint="a steered robot's log needs each module's steering angle")
+    has_truth = all(c in col for c in ("x", "y", "psi"))
+    if need_truth and not has_truth:
+        raise LogFileError("no ground-truth x,y,psi columns (m, m, rad)", source=source, line=1,
+                           hint="calibration compares odometry with measured poses (mocap): add x,y,psi")
+    if len(data) < 2:
+        raise LogFileError("the log needs at least two rows (one step)", source=source, line=2)
+    t = data[:, col["t"]]
+    dt = np.diff(t)
+    if not np.all(dt > 0):
+        k = int(np.argmax(~(dt > 0)))
+        raise LogFileError(f"time does not increase (t = {t[k + 1]!r} after {t[k]!r})", source=source,
+                           field="t", line=k + 3, hint="rows must be in time order, without repeated times")
+    values = data[:, [col[f"{kind}_{w}"] for w in driven]]
+    if kind == "ticks":
+        values = _unwrap(values, counter_bits, source, [f"ticks_{w}" for w in driven])
+    return EncoderLog(source, kind, driven, t.copy(), values,
+                      steered, data[:, [col[f"steer_{w}"] for w in steered]] if steered else None,
+                      data[:, [col["x"], col["y"], col["psi"]]] if has_truth else None)
+
+
+def _unwrap(ticks: np.ndarray, bits: int | None, source: str, columns: list[str]) -> np.ndarray:
+    """Counter values (N+1, n) -> continuous tick counts, unwrapping modulo 2^bits."""
+    if np.any(ticks != np.round(ticks)):
+        r, c = np.argwhere(ticks != np.round(ticks))[0]
+        raise LogFileError(f"tick count {ticks[r, c]!r} is not a whole number", source=source,
+                           field=columns[c], line=int(r) + 2)
+    step = np.diff(ticks, axis=0)
+    if bits is None:
+        big = np.abs(step) >= 2**15
+        if big.any():
+            r, c = np.argwhere(big)[0]
+            jump = abs(float(step[r, c]))
+            width = next((b for b in COUNTER_BITS if jump < 2**b), None)
+            what = f"a {width}-bit counter wrapping" if width else "not a counter wrap (more than 2^32)"
+            raise LogFileError(
+                f"the counter jumps by {int(step[r, c])} ticks between two rows: {what}, "
+                f"or a wheel turning thousands of revolutions in one row", source=source, field=columns[c],
+                line=int(r) + 3, hint=f"give --counter-bits {width} to unwrap it" if width else "log cumulative counts")
+        return ticks
+    low, high = -(2 ** (bits - 1)), 2**bits
+    outside = (ticks < low) | (ticks >= high)
+    if outside.any():
+        r, c = np.argwhere(outside)[0]
+        raise LogFileError(f"tick count {int(ticks[r, c])} does not fit a {bits}-bit counter", source=source,
+                           field=columns[c], line=int(r) + 2)
+    half, span = 2 ** (bits - 1), 2**bits
+    step = np.mod(step + half, span) - half
+    out = np.empty_like(ticks)
+    out[0] = ticks[0]
+    np.cumsum(step, axis=0, out=out[1:])
+    out[1:] += ticks[0]
+    return out
+
+
+def _read_table(source: str) -> tuple[list[str], np.ndarray]:
+    """Header names and (rows, columns) floats of a numeric CSV, refusing what is malformed."""
+    if not os.path.exists(source):
+        raise LogFileError("encoder log not found", source=source, hint="check the path")
+    if os.path.isdir(source):
+        raise LogFileError("is a directory, not an encoder log", source=source)
+    if os.path.getsize(source) > MAX_LOG_BYTES:
+        raise LogFileError(f"larger than {MAX_LOG_BYTES >> 30} GiB", source=source)
+    try:
+        with open(source, encoding="utf-8-sig") as f:
+            text = f.read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LogFileError(f"cannot read as text: {exc}", source=source) from None
+    lines = text.splitlines()
+    if not lines or not lines[0].strip():
+        raise LogFileError("empty: no header line", source=source, line=1, hint="header: t,angle_<wheel>,...")
+    header = [h.strip() for h in lines[0].split(",")]
+    if len(set(header)) != len(header):
+        dup = next(h for h in header if header.count(h) > 1)
+        raise LogFileError(f"column {dup!r} appears twice", source=source, line=1)
+    rows = [line for line in lines[1:]]
+    while rows and not rows[-1].strip():
+        rows.pop()
+    data = np.empty((len(rows), len(header)))
+    for i, line in enumerate(rows):
+        cells = line.split(",")
+        if len(cells) != len(header):
+            raise LogFileError(f"row has {len(cells)} values, the header has {len(header)}", source=source, line=i + 2)
+        try:
+            data[i] = [float(c) for c in cells]
+        except ValueError:
+            j = next(j for j, c in enumerate(cells) if not _is_float(c))
+            raise LogFileError(f"{cells[j].strip()!r} is not a number", source=source, field=header[j],
+                               line=i + 2) from None
+    bad = ~np.isfinite(data)
+    if bad.any():
+        r, c = np.argwhere(bad)[0]
+        raise LogFileError("a value is not finite", source=source, field=header[c], line=int(r) + 2)
+    return header, data
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
