@@ -3,18 +3,27 @@ drift, and the parameters that make it drift less (DESIGN.md section 15)."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
-from typing import Annotated
+from collections.abc import Callable
+from typing import Annotated, Any, TypeVar
 
 import numpy as np
 import typer
 
-from ..errors import OptionError
+from ..errors import OptionError, WheelsimError
+from ..kinematics.jacobian import Kinematics
+from ..model.robot import Robot
 from ..model.robotfile import load_robot
+from ..output.atomic import check_target, prepare_dir
+from ..output.table import write_table, write_text
 from . import app
+from .common import _plain as plain
 from .common import echo, echo_json, parse_floats
 from .run_command import plan_outputs, summary_dict, summary_text
+
+T = TypeVar("T")
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/differential.yaml.",
                                          show_default=False)]
@@ -99,3 +108,123 @@ def odometry(
         text += (f"\nvs truth:    final error x = {error[0]:.6g} m, y = {error[1]:.6g} m, "
                  f"psi = {math.degrees(error[2]):.6g} deg")
     echo(text)
+
+
+ErrorsOpt = Annotated[str, typer.Option("--errors", metavar="FILE", show_default=False,
+                                        help="Error file (YAML): per-wheel bias and spread, encoders, slip, seed.")]
+
+
+def _drive(rob: Robot, omega: str | None, twist: str | None, schedule: str | None
+           ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    given = [name for name, value in (("--omega", omega), ("--twist", twist), ("--schedule", schedule)) if value]
+    if len(given) != 1:
+        raise OptionError("give exactly one of --omega, --twist or --schedule"
+                          + (f" (got {' and '.join(given)})" if given else ""), hint="e.g. --twist 0.5,0,0")
+    kin = Kinematics.of(rob)
+    omega_v = None if omega is None else parse_floats(
+        omega, "--omega", len(kin.wheels), "wheel speeds (rad/s) for " + ", ".join(kin.wheels))
+    twist_v = None if twist is None else parse_floats(twist, "--twist", 3, "numbers u,v,r")
+    return omega_v, twist_v
+
+
+@app.command()
+def drift(
+    robot: RobotArg,
+    errors: ErrorsOpt,
+    omega: Annotated[str | None, typer.Option("--omega", metavar="W1,W2,...", show_default=False,
+                                              help="Constant wheel speeds, rad/s, file order.")] = None,
+    twist: Annotated[str | None, typer.Option("--twist", metavar="U,V,R", show_default=False,
+                                              help="Constant body twist (m/s, m/s, rad/s), through the file's M.")] = None,
+    schedule: Annotated[str | None, typer.Option("--schedule", metavar="FILE", show_default=False,
+                                                 help="Schedule file (YAML segments or CSV), as for run.")] = None,
+    duration: Annotated[float | None, typer.Option("--duration", metavar="SECONDS", show_default=False,
+                                                   help="Seconds [default: 10; a schedule's own length].")] = None,
+    dt: Annotated[float, typer.Option("--dt", metavar="SECONDS", help="Time step, s: slip and encoder "
+                                                                       "readings are drawn every step.")] = 0.01,
+    runs: Annotated[int, typer.Option("--runs", metavar="B", help="Monte Carlo runs (true robots).")] = 1000,
+    seed: Annotated[int | None, typer.Option("--seed", metavar="N", show_default=False,
+                                             help="Seed [default: the error file's seed].")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", metavar="N", show_default=False,
+                                                help="Run blocks of runs on a local Dask cluster of N worker "
+                                                     "processes (needs wheelsim[dask]).")] = None,
+    scheduler: Annotated[str | None, typer.Option("--scheduler", metavar="ADDRESS", show_default=False,
+                                                  help="Run on an existing Dask scheduler, e.g. tcp://host:8786.")] = None,
+    out: OutOpt = "out",
+    no_png: Annotated[bool, typer.Option("--no-png", help="Do not draw the PNG.")] = False,
+    json_out: JsonOpt = False,
+) -> None:
+    """Monte Carlo of odometry drift: B true robots (file + tolerances), slipping wheels,
+    quantised noisy encoders, odometry with the file's parameters; error = odometry - truth.
+
+    Prints the final error's mean and covariance beside the first-order prediction, and writes
+    OUT/<robot>_drift.json, .csv (statistics at every step) and .png. Same seed, same numbers,
+    whatever --workers.
+
+    Example: wheelsim drift robots/differential.yaml --errors errors.yaml --twist 0.5,0,0 --duration 8 --runs 10000
+    """
+    from ..odometry.errorfile import load_errors
+    from ..odometry.study import drift as study
+
+    rob = load_robot(robot)
+    model = load_errors(errors)
+    model.resolve(rob)
+    omega_v, twist_v = _drive(rob, omega, twist, schedule)
+    if runs < 2:
+        raise OptionError(f"a covariance needs at least 2 runs, got {runs}", source="--runs")
+    if workers is not None and scheduler is not None:
+        raise OptionError("give --workers or --scheduler, not both", source="--workers")
+    paths = {key: os.path.join(out, f"{rob.name}_drift.{key}") for key in ("json", "csv", "png")}
+    if no_png:
+        del paths["png"]
+    for path in paths.values():
+        check_target(path)
+    prepare_dir(out)
+    result = _flags(lambda: study(rob, model, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration,
+                                  dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler))
+    summary = result.summary()
+    summary["files"] = paths
+    write_table(paths["csv"], *result.table())
+    if "png" in paths:
+        from ..pictures.drift_plot import write_drift_png
+
+        m = result.moments
+        write_drift_png(paths["png"], rob.name, result.t, m.odometry_mean, m.error_mean, m.cov, result.predicted,
+                        m.final_truth)
+    write_text(paths["json"], json.dumps(plain(summary), indent=2, allow_nan=False) + "\n")
+    if json_out:
+        echo_json(summary)
+        return
+    echo(_drift_text(summary))
+
+
+FLAGS = {"runs": "--runs", "workers": "--workers", "scheduler": "--scheduler", "omega": "--omega",
+         "twist": "--twist", "schedule": "--schedule", "dt": "--dt", "duration": "--duration", "robot": "ROBOT"}
+"""Library parameter names -> this command's flags, for error messages."""
+
+
+def _flags(call: Callable[[], T]) -> T:
+    """Run a library call, naming its refusals by this command's flags instead of parameters."""
+    try:
+        return call()
+    except WheelsimError as exc:
+        if exc.source in FLAGS:
+            exc.source = FLAGS[exc.source]
+        raise
+
+
+def _drift_text(s: dict[str, Any]) -> str:
+    mean, cov, pred = np.array(s["final_error_mean"]), np.array(s["final_error_cov"]), np.array(s["predicted_cov"])
+    sd, psd = np.sqrt(np.diag(cov)), np.sqrt(np.diag(pred))
+    e, pe = s["ellipse_95"], s["predicted_ellipse_95"]
+    return "\n".join([
+        f"robot:        {s['robot']} ({s['runs']} runs, seed {s['seed']}, {s['final_time']:g} s)",
+        "final error (odometry - truth), ground frame:",
+        f"  mean:       x = {mean[0] * 1000:.4g} mm, y = {mean[1] * 1000:.4g} mm, psi = {math.degrees(mean[2]):.4g} deg",
+        f"  sd:         x = {sd[0] * 1000:.4g} mm, y = {sd[1] * 1000:.4g} mm, psi = {math.degrees(sd[2]):.4g} deg"
+        "   (Monte Carlo)",
+        f"  predicted:  x = {psd[0] * 1000:.4g} mm, y = {psd[1] * 1000:.4g} mm, psi = {math.degrees(psd[2]):.4g} deg"
+        "   (first order)",
+        f"95% ellipse:  {e['a'] * 1000:.4g} x {e['b'] * 1000:.4g} mm at {math.degrees(e['angle']):.4g} deg"
+        f" (predicted {pe['a'] * 1000:.4g} x {pe['b'] * 1000:.4g} mm at {math.degrees(pe['angle']):.4g} deg)",
+        "wrote:        " + ", ".join(s["files"].values()),
+    ])

@@ -1,0 +1,176 @@
+"""The drift study: Monte Carlo of odometry error on the batch axis (DESIGN.md section 15).
+
+Per run, in one array operation over a block of runs:
+
+1. the true robot: the file's parameters + bias + a draw of the spread (:mod:`.perturb`);
+2. its wheels turn by the commanded angles dphi (N, n) (motors follow their speed command);
+3. they slip: over each step wheel i rolls a ground distance a_i dphi_i + e with
+   e ~ N(0, k |a_i dphi_i|) (Siegwart's model, variance k per metre travelled), and the true
+   robot moves by its own least-squares map of those rolled angles;
+4. the encoders read the true wheel angles (not the slip), quantised to ticks with noise:
+   ticks_k = floor(phi_k / q + noise z_k);
+5. the odometry integrates the readings' increments with the file's (nominal) parameters.
+
+The error is odometry minus truth, ground frame (x m, y m, psi rad), at every t_k. Its mean
+and covariance over runs are accumulated block by block (Chan's parallel update, in block
+order), so results are identical for any grouping of blocks into chunks or workers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.robot import Robot
+from .batchmotion import forward_maps, integrate_steps
+from .errorfile import Tolerances
+from .perturb import ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
+
+SUB_ELEMENTS = 1 << 20
+"""Run-steps processed at once inside a block (memory: a few arrays of this many x 3 floats)."""
+CHI2_95 = 5.991464547107979
+"""chi-square quantile, 2 degrees of freedom, 0.95: the 95 % ellipse is x^T C^-1 x <= this."""
+
+
+@dataclass(frozen=True)
+class Study:
+    """What a drift study runs: a robot, its tolerances, a seed and per-step wheel angles.
+
+    Attributes:
+        robot: the nominal robot (the odometry's parameters).
+        tol: its tolerances (:meth:`ErrorModel.resolve`).
+        seed: the study's seed.
+        dphi: (N, n) wheel angle turned over each step, rad, driven wheels in file order.
+        dt: step, s (for the time column only: the motion depends on dphi).
+        initial: (3,) start pose, x m, y m, psi rad.
+    """
+
+    robot: Robot
+    tol: Tolerances
+    seed: int
+    dphi: np.ndarray
+    dt: float
+    initial: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def steps(self) -> int:
+        return len(self.dphi)
+
+
+@dataclass
+class Moments:
+    """Count, means and centred second moments of a set of runs, per time step.
+
+    Attributes:
+        count: runs.
+        error_mean: (N+1, 3) mean error (odometry - truth).
+        error_m2: (N+1, 3, 3) sum of outer products of the error's deviations from its mean.
+        odometry_mean: (N+1, 3) mean odometry pose.
+        final_truth: (count, 3) true end poses; final_odometry (count, 3) the odometry's.
+    """
+
+    count: int
+    error_mean: np.ndarray
+    error_m2: np.ndarray
+    odometry_mean: np.ndarray
+    final_truth: np.ndarray
+    final_odometry: np.ndarray
+
+    def merge(self, other: Moments) -> Moments:
+        """Both sets together (Chan, Golub and LeVeque's pairwise update)."""
+        n = self.count + other.count
+        delta = other.error_mean - self.error_mean
+        f = other.count / n
+        m2 = self.error_m2 + other.error_m2 + (delta[:, :, None] * delta[:, None, :]) * (self.count * f)
+        return Moments(n, self.error_mean + delta * f, m2,
+                       self.odometry_mean + (other.odometry_mean - self.odometry_mean) * f,
+                       np.concatenate([self.final_truth, other.final_truth]),
+                       np.concatenate([self.final_odometry, other.final_odometry]))
+
+    @property
+    def cov(self) -> np.ndarray:
+        """(N+1, 3, 3) sample covariance of the error."""
+        return self.error_m2 / max(self.count - 1, 1)
+
+
+def _moments(error: np.ndarray, odometry: np.ndarray, truth_end: np.ndarray) -> Moments:
+    mean = error.mean(axis=0)
+    dev = error - mean
+    m2 = np.empty(mean.shape + (3,))
+    for i in range(3):
+        for j in range(i, 3):
+            m2[:, i, j] = m2[:, j, i] = np.einsum("rk,rk->k", dev[..., i], dev[..., j])
+    return Moments(len(error), mean, m2, odometry.mean(axis=0), truth_end, odometry[:, -1].copy())
+
+
+def run_block(study: Study, block: int, size: int) -> Moments:
+    """The moments of block ``block`` (``size`` runs) of ``study``: the same numbers wherever
+    and with whatever else it is run."""
+    robot, tol, dphi = study.robot, study.tol, study.dphi
+    params = draw_block(robot, tol, study.seed, block, size)
+    driven = robot.arrays().driven
+    a_true = params[:, 0][:, driven]                     # (m, n)
+    W_true = forward_maps(robot, params)                 # (m, 3, n)
+    W_nom = forward_maps(robot, nominal(robot)[None])[0]
+    slip_rng, enc_rng = generator(study.seed, block, SLIP), generator(study.seed, block, ENCODERS)
+    angle = np.vstack([np.zeros((1, dphi.shape[1])), np.cumsum(dphi, axis=0)])  # true wheel angles (N+1, n)
+    exact_odometry = None
+    if tol.ticks_per_rev is None:  # exact readings: every run's odometry is the nominal one
+        exact_odometry = integrate_steps((dphi @ W_nom.T)[None], study.initial)
+    sub = max(1, SUB_ELEMENTS // max(study.steps, 1))
+    result: Moments | None = None
+    for r0 in range(0, size, sub):
+        r1 = min(r0 + sub, size)
+        m = r1 - r0
+        rolled = np.broadcast_to(dphi, (m,) + dphi.shape).copy()
+        if tol.k > 0:
+            # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
+            a = a_true[r0:r1, None, :]
+            noise = slip_rng.standard_normal(rolled.shape)
+            noise *= np.sqrt(tol.k * np.abs(dphi) / a)
+            rolled += noise
+        truth = integrate_steps(np.matmul(rolled, W_true[r0:r1].transpose(0, 2, 1)), study.initial)
+        if exact_odometry is None:
+            ticks = enc_rng.standard_normal((m,) + angle.shape)
+            ticks *= tol.noise
+            ticks += angle / tol.tick
+            np.floor(ticks, out=ticks)
+            odometry = integrate_steps(np.diff(ticks, axis=1) @ (W_nom.T * tol.tick), study.initial)
+        else:
+            odometry = np.broadcast_to(exact_odometry, truth.shape)
+        part = _moments(odometry - truth, odometry, truth[:, -1].copy())
+        result = part if result is None else result.merge(part)
+    assert result is not None
+    return result
+
+
+def run_blocks(study: Study, blocks: list[tuple[int, int]]) -> list[Moments]:
+    """The moments of each (block, size), in order (a chunk of work for one process)."""
+    return [run_block(study, b, size) for b, size in blocks]
+
+
+def blocks_of(runs: int) -> list[tuple[int, int]]:
+    """(block index, runs in it) for a study of ``runs`` runs."""
+    return list(enumerate(block_sizes(runs)))
+
+
+def combine(parts: list[Moments]) -> Moments:
+    """Moments of all blocks, merged in block order (so independent of who computed them)."""
+    total = parts[0]
+    for part in parts[1:]:
+        total = total.merge(part)
+    return total
+
+
+def ellipse_95(cov: np.ndarray) -> dict[str, float]:
+    """The 95 % ellipse of a 2-D normal with covariance ``cov`` (2, 2): semi-axes a >= b (m),
+    and the angle of a from the ground x axis (rad, in (-pi/2, pi/2])."""
+    values, vectors = np.linalg.eigh(np.asarray(cov, float)[:2, :2])
+    values = np.clip(values, 0.0, None)
+    angle = float(np.arctan2(vectors[1, 1], vectors[0, 1]))
+    if angle <= -np.pi / 2:
+        angle += np.pi
+    elif angle > np.pi / 2:
+        angle -= np.pi
+    return {"a": float(np.sqrt(CHI2_95 * values[1])), "b": float(np.sqrt(CHI2_95 * values[0])), "angle": angle}

@@ -1,0 +1,66 @@
+"""True robots from an error model: the file's parameters plus bias plus a random draw.
+
+Reproducibility whatever the chunking: runs are grouped in fixed blocks of :data:`BLOCK`, and
+block b draws from its own streams, ``SeedSequence(seed, spawn_key=(b, stream))`` (the b-th
+spawned child of ``SeedSequence(seed)``, split by purpose: parameters, slip, encoders). Any
+chunk of whole blocks, on any worker, draws exactly what the whole study draws for them.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..errors import ErrorFileError, OptionError
+from ..model.robot import Robot
+from .errorfile import PARAMETERS, ErrorModel, Tolerances, load_errors
+
+BLOCK = 1000
+"""Runs per random block: the unit of seeding, never changed by chunking or workers."""
+PARAMS, SLIP, ENCODERS = 0, 1, 2
+"""Stream numbers within a block."""
+MAX_RUNS = 10_000_000
+
+
+def generator(seed: int, block: int, stream: int) -> np.random.Generator:
+    """The random stream ``stream`` of block ``block`` of a study seeded ``seed``."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(block, stream))))
+
+
+def block_sizes(runs: int) -> list[int]:
+    """Runs in each block: BLOCK each, the last one the remainder."""
+    check_runs(runs)
+    return [min(BLOCK, runs - start) for start in range(0, runs, BLOCK)]
+
+
+def check_runs(runs: int) -> None:
+    if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or not 1 <= runs <= MAX_RUNS:
+        raise OptionError(f"runs must be a whole number from 1 to {MAX_RUNS:,}, got {runs!r}", source="runs")
+
+
+def nominal(robot: Robot) -> np.ndarray:
+    """(5, n) the robot's own a, theta, dx, dy, phi (m, rad), the order of :data:`PARAMETERS`."""
+    w = robot.arrays()
+    return np.stack([w.a, w.theta, w.dx, w.dy, w.phi])
+
+
+def draw_block(robot: Robot, tol: Tolerances, seed: int, block: int, size: int) -> np.ndarray:
+    """(size, 5, n) true parameters of the runs of one block: file + bias + sigma * N(0, 1)."""
+    z = generator(seed, block, PARAMS).standard_normal((size, len(PARAMETERS), len(tol.wheels)))
+    values = z * tol.sigma
+    values += nominal(robot) + tol.bias
+    if np.any(values[:, 0] <= 0):
+        i = int(np.argmax(np.any(values[:, 0] <= 0, axis=0)))
+        raise ErrorFileError(f"wheel {tol.wheels[i]!r}: a radius of {float(values[:, 0, i].min()):.3g} m was drawn; "
+                             "the spread of a is too wide for its radius", field=f"wheels.{tol.wheels[i]}.a",
+                             hint="a spread is 1 sigma; keep it a small fraction of the radius")
+    return values
+
+
+def resolve_errors(robot: Robot, errors: ErrorModel | Tolerances | str | os.PathLike[str]) -> tuple[Tolerances, int]:
+    """An error model (object or file) against ``robot``: its tolerances and its seed."""
+    if isinstance(errors, Tolerances):
+        return errors, 0
+    model = errors if isinstance(errors, ErrorModel) else load_errors(errors)
+    return model.resolve(robot), model.seed
