@@ -104,41 +104,42 @@ def _moments(error: np.ndarray, odometry: np.ndarray, truth_end: np.ndarray) -> 
     return Moments(len(error), mean, m2, odometry.mean(axis=0), truth_end, odometry[:, -1].copy())
 
 
+def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, enc_rng: np.random.Generator
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """True and odometry poses (m, N+1, 3) of robots with parameters ``params`` (m, 5, n),
+    driving ``study``'s wheel angles with noise from the two generators (drawn in run order)."""
+    robot, tol, dphi = study.robot, study.tol, study.dphi
+    m = len(params)
+    W_true = forward_maps(robot, params)                 # (m, 3, n)
+    W_nom = forward_maps(robot, nominal(robot)[None])[0]
+    rolled = np.broadcast_to(dphi, (m,) + dphi.shape).copy()
+    if tol.k > 0:
+        # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
+        a = params[:, 0][:, robot.arrays().driven][:, None, :]
+        noise = slip_rng.standard_normal(rolled.shape)
+        noise *= np.sqrt(tol.k * np.abs(dphi) / a)
+        rolled += noise
+    truth = integrate_steps(np.matmul(rolled, W_true.transpose(0, 2, 1)), study.initial)
+    if tol.ticks_per_rev is None:  # exact readings: every run's odometry is the nominal one
+        odometry = np.broadcast_to(integrate_steps((dphi @ W_nom.T)[None], study.initial), truth.shape)
+        return truth, odometry
+    angle = np.vstack([np.zeros((1, dphi.shape[1])), np.cumsum(dphi, axis=0)])  # true wheel angles (N+1, n)
+    ticks = enc_rng.standard_normal((m,) + angle.shape)
+    ticks *= tol.noise
+    ticks += angle / tol.tick
+    np.floor(ticks, out=ticks)
+    return truth, integrate_steps(np.diff(ticks, axis=1) @ (W_nom.T * tol.tick), study.initial)
+
+
 def run_block(study: Study, block: int, size: int) -> Moments:
     """The moments of block ``block`` (``size`` runs) of ``study``: the same numbers wherever
     and with whatever else it is run."""
-    robot, tol, dphi = study.robot, study.tol, study.dphi
-    params = draw_block(robot, tol, study.seed, block, size)
-    driven = robot.arrays().driven
-    a_true = params[:, 0][:, driven]                     # (m, n)
-    W_true = forward_maps(robot, params)                 # (m, 3, n)
-    W_nom = forward_maps(robot, nominal(robot)[None])[0]
+    params = draw_block(study.robot, study.tol, study.seed, block, size)
     slip_rng, enc_rng = generator(study.seed, block, SLIP), generator(study.seed, block, ENCODERS)
-    angle = np.vstack([np.zeros((1, dphi.shape[1])), np.cumsum(dphi, axis=0)])  # true wheel angles (N+1, n)
-    exact_odometry = None
-    if tol.ticks_per_rev is None:  # exact readings: every run's odometry is the nominal one
-        exact_odometry = integrate_steps((dphi @ W_nom.T)[None], study.initial)
     sub = max(1, SUB_ELEMENTS // max(study.steps, 1))
     result: Moments | None = None
     for r0 in range(0, size, sub):
-        r1 = min(r0 + sub, size)
-        m = r1 - r0
-        rolled = np.broadcast_to(dphi, (m,) + dphi.shape).copy()
-        if tol.k > 0:
-            # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
-            a = a_true[r0:r1, None, :]
-            noise = slip_rng.standard_normal(rolled.shape)
-            noise *= np.sqrt(tol.k * np.abs(dphi) / a)
-            rolled += noise
-        truth = integrate_steps(np.matmul(rolled, W_true[r0:r1].transpose(0, 2, 1)), study.initial)
-        if exact_odometry is None:
-            ticks = enc_rng.standard_normal((m,) + angle.shape)
-            ticks *= tol.noise
-            ticks += angle / tol.tick
-            np.floor(ticks, out=ticks)
-            odometry = integrate_steps(np.diff(ticks, axis=1) @ (W_nom.T * tol.tick), study.initial)
-        else:
-            odometry = np.broadcast_to(exact_odometry, truth.shape)
+        truth, odometry = drive_runs(study, params[r0:r0 + sub], slip_rng, enc_rng)
         part = _moments(odometry - truth, odometry, truth[:, -1].copy())
         result = part if result is None else result.merge(part)
     assert result is not None
