@@ -160,3 +160,26 @@ def test_counters_unwrap_both_ways(tmp_path: Path) -> None:
     assert log.values[:, 0].tolist() == [65534, 65535, 65536, 65538]
     assert log.values[:, 1].tolist() == [-32767, -32768, -32769, -32770]
     assert np.allclose(log.increments(65536)[:, 0], np.array([1, 1, 2]) * 2 * math.pi / 65536)
+
+
+def test_perturb_draws_the_file_plus_bias_plus_spread() -> None:
+    """wheelsim.perturb: the sample mean and sd of each parameter within 4 standard errors of
+    file + bias and sigma; angles converted from the file's degrees; same seed, same robots."""
+    import wheelsim
+
+    robot = load_robot(ROBOTS / "mecanum_x.yaml")
+    errors = parse_errors("seed: 5\nwheels:\n  all: {dx: 0.002, phi: 1.5}\n  rear_left: {a: {bias: 0.001, sigma: 0.0004}}\n")
+    runs = 20_000
+    batch = wheelsim.perturb(robot, errors, runs=runs)
+    assert len(batch) == runs and batch.a.shape == (runs, 4)
+    i = robot.wheel_names.index("rear_left")
+    assert abs(batch.a[:, i].mean() - 0.0485) < 4 * 0.0004 / math.sqrt(runs)
+    assert batch.a[:, i].std() == pytest.approx(0.0004, rel=4 * math.sqrt(0.5 / runs))
+    assert np.all(batch.a[:, [0, 1, 3]] == 0.0475)
+    assert batch.dx[:, 0].std() == pytest.approx(0.002, rel=4 * math.sqrt(0.5 / runs))
+    assert batch.phi[:, 0].std() == pytest.approx(math.radians(1.5), rel=4 * math.sqrt(0.5 / runs))
+    assert abs(batch.phi[:, 0].mean() - math.radians(-45)) < 4 * math.radians(1.5) / math.sqrt(runs)
+    again = wheelsim.perturb(robot, errors, runs=1500)
+    assert np.array_equal(again.dx, batch.dx[:1500])
+    assert not np.array_equal(wheelsim.perturb(robot, errors, runs=1500, seed=6).dx, again.dx)
+    assert batch[3].wheels[i].a == batch.a[3, i]

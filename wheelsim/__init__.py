@@ -9,7 +9,9 @@ in the body frame; poses (x, y, psi) in m, m, rad in the ground frame; wheel spe
 """
 
 from .errors import (
+    ErrorFileError,
     KinematicsError,
+    LogFileError,
     OptionError,
     OutputError,
     RobotFileError,
@@ -26,7 +28,7 @@ from .simulation.trajectory import Trajectory
 __all__ = [
     "Analysis", "Kinematics", "KinematicsError", "OptionError", "OutputError", "Robot", "RobotFileError",
     "ScheduleError", "Trajectory", "TrajectoryFileError", "Wheel", "WheelsimError", "analyze", "load_robot", "parse_robot",
-    "read_csv", "simulate", "write_csv",
+    "read_csv", "simulate", "write_csv", "perturb", "ErrorFileError", "LogFileError",
 ]
 __version__ = "0.1.0"
 
@@ -38,4 +40,8 @@ def __getattr__(name: str) -> object:
         from .simulation.simulator import simulate
 
         return simulate
+    if name == "perturb":
+        from .odometry.perturb import perturb
+
+        return perturb
     raise AttributeError(f"module 'wheelsim' has no attribute {name!r}")

@@ -9,12 +9,16 @@ chunk of whole blocks, on any worker, draws exactly what the whole study draws f
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import ErrorFileError, OptionError
 from ..model.robot import Robot
 from .errorfile import PARAMETERS, ErrorModel, Tolerances, load_errors
+
+if TYPE_CHECKING:
+    from ..model.batch import RobotBatch
 
 BLOCK = 1000
 """Runs per random block: the unit of seeding, never changed by chunking or workers."""
@@ -64,3 +68,17 @@ def resolve_errors(robot: Robot, errors: ErrorModel | Tolerances | str | os.Path
         return errors, 0
     model = errors if isinstance(errors, ErrorModel) else load_errors(errors)
     return model.resolve(robot), model.seed
+def perturb(robot: Robot, errors: ErrorModel | Tolerances | str | os.PathLike[str], runs: int,
+            seed: int | None = None) -> RobotBatch:
+    """The RobotBatch of ``runs`` true robots: each parameter the file's + bias + a normal draw
+    of the spread (SI units, radians).
+
+    ``seed`` overrides the error file's. The same (seed, runs) always gives the same robots,
+    and a study of more runs starts with the same robots as one of fewer.
+    """
+    from ..model.batch import RobotBatch
+
+    tol, file_seed = resolve_errors(robot, errors)
+    seed = file_seed if seed is None else seed
+    values = np.concatenate([draw_block(robot, tol, seed, b, size) for b, size in enumerate(block_sizes(runs))])
+    return RobotBatch.of(robot, size=runs, **{p: values[:, i] for i, p in enumerate(PARAMETERS)})
