@@ -33,7 +33,7 @@ def test_matrix_csv_and_c_carry_the_same_numbers() -> None:
     assert csv[0] == "twist,front_left,rear_left,rear_right,front_right"
     np.testing.assert_allclose([[float(x) for x in line.split(",")[1:]] for line in csv[1:]], SEED_W, atol=1e-12)
     c = wheelsim("matrix", "robots/mecanum.yaml", "--format", "c").stdout
-    assert "#define MECANUM_WHEELS 4" in c and "static const double MECANUM_W[3][MECANUM_WHEELS]" in c
+    assert "#define MECANUM_WHEELS 4" in c and "const double MECANUM_W[3][MECANUM_WHEELS]" in c
     rows = re.findall(r"\{([^{}]+)\},\s*/\* [uvr] \*/", c)
     np.testing.assert_allclose([[float(x) for x in row.split(",")] for row in rows], SEED_W, atol=1e-12)
 

@@ -7,6 +7,7 @@ C) keep full precision (repr, which round-trips); text tables are rounded for re
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -70,22 +71,45 @@ def matrix_csv(kin: Kinematics, which: str) -> str:
     return "\n".join(lines)
 
 
+def c_identifier(name: str) -> str:
+    """The C prefix of a robot's arrays: distinct for distinct names, never a reserved identifier.
+
+    A name of lower-case letters, digits and ``_`` that starts with a letter is upper-cased
+    (``skid_steer`` -> ``SKID_STEER``). Any other name (``123``, ``a-b``, ``Mecanum``) becomes
+    ``r`` plus its letters and digits as written, ``_`` as ``_u`` and ``-`` as ``_h``
+    (``a-b`` -> ``ra_hb``, ``123`` -> ``r123``): it contains a lower-case letter, which an
+    upper-cased name never does, and it decodes back to the name, so two robots never clash.
+    """
+    if re.fullmatch(r"[a-z][a-z0-9_]*", name):
+        return name.upper()
+    return "r" + "".join({"_": "_u", "-": "_h"}.get(ch, ch) for ch in name)
+
+
 def matrix_c(kin: Kinematics, show_m: bool) -> str:
-    """C arrays a firmware engineer can paste: row-major double arrays with named sizes."""
-    ident = kin.robot.upper().replace("-", "_")
+    """C a firmware engineer can paste into one .c file: row-major double arrays with a named size.
+
+    The arrays have external linkage (``extern const double NAME_W[3][NAME_WHEELS];`` in
+    other files), so the text compiles cleanly on its own with ``cc -Wall -Werror -c``.
+    Numbers are Python's repr, the shortest decimal that a correctly rounding C parser reads
+    back as the same double.
+    """
+    ident = c_identifier(kin.robot)
     n = len(kin.wheels)
     order = ", ".join(f"{i}: {w}" for i, w in enumerate(kin.wheels))
     out = [f"/* wheelsim: kinematics of robot '{kin.robot}'. Wheel order {order}. */",
-           "/* twist = W * omega: u, v [m/s], r [rad/s] from wheel speeds [rad/s]. */",
+           f"#ifndef {ident}_KINEMATICS_H",
+           f"#define {ident}_KINEMATICS_H",
            f"#define {ident}_WHEELS {n}",
-           f"static const double {ident}_W[3][{ident}_WHEELS] = {{"]
+           "/* twist = W * omega: u, v [m/s], r [rad/s] from wheel speeds [rad/s]. */",
+           f"const double {ident}_W[3][{ident}_WHEELS] = {{"]
     out += [f"    {{{', '.join(_num(x) for x in kin.W[i])}}},  /* {axis} */" for i, axis in enumerate(AXES)]
     out.append("};")
     if show_m:
         out.append("/* omega = M * twist: wheel speeds [rad/s] from u, v [m/s], r [rad/s]. */")
-        out.append(f"static const double {ident}_M[{ident}_WHEELS][3] = {{")
+        out.append(f"const double {ident}_M[{ident}_WHEELS][3] = {{")
         out += [f"    {{{', '.join(_num(x) for x in kin.M[i])}}},  /* {w} */" for i, w in enumerate(kin.wheels)]
         out.append("};")
+    out.append(f"#endif /* {ident}_KINEMATICS_H */")
     return "\n".join(out)
 
 

@@ -23,9 +23,11 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON for scripts in
 @app.command()
 def matrix(
     robot: RobotArg,
-    format: Annotated[str, typer.Option("--format", "-f", metavar="text|json|csv|c", help="text, json, csv or c (C arrays for firmware).")] = "text",
+    format: Annotated[str, typer.Option("--format", "-f", metavar="text|json|csv|c",
+                                        help="text, json, csv or c (C arrays for firmware).")] = "text",
     show_m: Annotated[bool, typer.Option("--m/--no-m", help="Also print M (omega = M twist). Always in json.")] = False,
     which: Annotated[str, typer.Option("--which", metavar="W|M", help="With --format csv: W or M.")] = "W",
+    json_out: Annotated[bool, typer.Option("--json", help="Print JSON for scripts (the same as --format json).")] = False,
 ) -> None:
     """Print W (twist = W omega) and, with --m, M (omega = M twist) of a robot.
 
@@ -39,7 +41,13 @@ def matrix(
                           hint="choose one of " + ", ".join(report.MATRIX_FORMATS))
     if which not in ("W", "M"):
         raise OptionError(f"{which!r} is not W or M", source="--which")
+    if json_out and format not in ("text", "json"):
+        raise OptionError(f"--json asks for JSON and --format for {format}", source="--json", hint="give one of them")
+    format = "json" if json_out else format
     kin = Kinematics.of(load_robot(robot))
+    if format == "c" and not kin.wheels:
+        raise KinematicsError(f"robot {kin.robot!r} has no driven wheels, so there is no W for firmware",
+                              source=robot, hint="a wheel with a motor has driven: true (castors never do)")
     if format == "json":
         echo_json(report.matrix_dict(kin))
     elif format == "csv":

@@ -19,6 +19,7 @@ W = pinv(M) exactly as the seed has it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from decimal import Decimal
 
 import numpy as np
 
@@ -72,11 +73,36 @@ def system(w: WheelArrays, theta: np.ndarray | None = None) -> tuple[np.ndarray,
     ``theta`` (..., n) replaces the mounting angles, for steered wheels at a steering angle.
     Rows are in rad/s per unit twist: each is divided by its wheel's radius.
     """
+    mounting = theta is None
     theta = w.theta if theta is None else theta
     # a fixed or steered wheel rolls like a roller wheel with phi = 0, and cannot slide
-    rolling = roller_rows(w.a, theta, w.dx, w.dy, np.where(w.roller, w.phi, 0.0))
+    phi = np.where(w.roller, w.phi, 0.0)
+    rolling = roller_rows(w.a, theta, w.dx, w.dy, phi)
     _, Y = contact_rows(theta, w.dx, w.dy)
-    return rolling[..., w.driven, :], (Y / w.a[..., None])[..., w.sliding, :]
+    across = Y / w.a[..., None]
+    if mounting and rolling.ndim == 2:
+        _decimal_levers(w, phi, rolling, across)
+    return rolling[..., w.driven, :], across[..., w.sliding, :]
+
+
+def _decimal_levers(w: WheelArrays, phi: np.ndarray, rolling: np.ndarray, across: np.ndarray) -> None:
+    """Recompute the r column of wheels at right angles from the file's decimals, rounding once.
+
+    For a wheel whose cos, sin and tan are all 0, +-1/2 or +-1, the lever arms
+    s dx - c dy + t (c dx + s dy) and c dx + s dy are sums of the file's numbers: summed in
+    binary they carry the inputs' representation error (the seed's l - d is 0.3 - 0.2 =
+    0.09999999999999998, exactly the difference of the two stored doubles, and its W read
+    0.7500000000000002 where (a/4)/(l - d) is 0.75). Summed in decimal from each number's
+    shortest repr they are the decimal the file says, rounded once. Rows (n, 3) change in place.
+    """
+    c, s, t = snap(np.cos(w.theta)), snap(np.sin(w.theta)), snap(np.tan(phi))
+    for i in range(len(w.a)):
+        if all(float(x) * 2 == round(float(x) * 2) for x in (c[i], s[i], t[i])):
+            dx, dy = Decimal(repr(float(w.dx[i]))), Decimal(repr(float(w.dy[i])))
+            ci, si, ti = (Decimal(float(x)) for x in (c[i], s[i], t[i]))
+            lever = ci * dx + si * dy
+            rolling[i, 2] = float(si * dx - ci * dy + ti * lever) / w.a[i]
+            across[i, 2] = float(lever) / w.a[i]
 
 
 def least_squares_map(A: np.ndarray) -> np.ndarray:

@@ -1,0 +1,112 @@
+"""`matrix --format c`: C that compiles with `cc -Wall -Werror`, names that never clash, exact numbers."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from tests.cli_helpers import ROBOTS, wheelsim
+from wheelsim.cli.report import c_identifier
+
+CC = shutil.which("cc")
+needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (cc) on this machine")
+ROBOT_FILES = sorted(ROBOTS.glob("*.yaml"))
+
+
+def c_of(path: Path | str, *extra: str) -> str:
+    run = wheelsim("matrix", str(path), "--format", "c", *extra)
+    assert run.returncode == 0, run.stderr
+    return run.stdout
+
+
+def compile_c(tmp_path: Path, text: str, name: str = "unit.c") -> subprocess.CompletedProcess[str]:
+    source = tmp_path / name
+    source.write_text(text)
+    return subprocess.run([CC, "-Wall", "-Werror", "-c", str(source), "-o", str(tmp_path / "unit.o")],
+                          capture_output=True, text=True)
+
+
+@needs_cc
+def test_every_robot_compiles_alone_and_all_together(tmp_path: Path) -> None:
+    texts = [c_of(path, "--m") for path in ROBOT_FILES]
+    for path, text in zip(ROBOT_FILES, texts):
+        result = compile_c(tmp_path, text)
+        assert result.returncode == 0, (path.name, result.stderr)
+    together = compile_c(tmp_path, "\n".join(texts))  # one firmware with every robot: no clashes
+    assert together.returncode == 0, together.stderr
+
+
+AWKWARD = ["123", "a-b", "a_b", "A_b", "a_hb", "ra_hb", "x-", "_", "-", "r123", "R123"]
+
+
+@needs_cc
+def test_awkward_names_compile_side_by_side(tmp_path: Path) -> None:
+    texts = []
+    for name in AWKWARD:
+        robot = tmp_path / f"robot{len(texts)}.yaml"
+        robot.write_text(f"name: '{name}'\nwheels:\n  - {{name: '{name}', a: 0.1, dx: 0, dy: 0.2}}\n"
+                         "  - {name: r, a: 0.1, dx: 0, dy: -0.2}\n")
+        texts.append(c_of(robot, "--m"))
+    result = compile_c(tmp_path, "\n".join(texts))
+    assert result.returncode == 0, result.stderr
+    idents = [c_identifier(n) for n in AWKWARD]
+    assert len(set(idents)) == len(idents)
+    assert c_identifier("123") == "r123" and c_identifier("a-b") == "ra_hb" and c_identifier("a_b") == "A_B"
+
+
+@given(st.lists(st.from_regex(r"[A-Za-z0-9_-]{1,12}", fullmatch=True), min_size=2, max_size=6, unique=True))
+def test_identifiers_are_distinct_valid_and_unreserved(names: list[str]) -> None:
+    idents = [c_identifier(n) for n in names]
+    assert len(set(idents)) == len(idents)
+    for ident in idents:
+        assert re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", ident), ident  # never a leading digit or underscore
+
+
+@needs_cc
+def test_the_seeds_w_is_exact_once_compiled(tmp_path: Path) -> None:
+    """Chapter 3: W = (a/4) [[1, 1, 1, 1], [1, -1, 1, -1], [1/(l - d)] * [1, 1, -1, -1]] with the
+    seed's a = 0.3, l = 0.3, d = 0.2 (robots/mecanum.yaml). Each entry must be the double
+    nearest its exact value (0.075 and 0.75: a/4 = 3/40, a/(4 (l - d)) = 3/4), as C reads it."""
+    a, l, d = Fraction("0.3"), Fraction("0.3"), Fraction("0.2")
+    exact = [[a / 4] * 4, [a / 4, -a / 4, a / 4, -a / 4],
+             [a / (4 * (l - d)), a / (4 * (l - d)), -a / (4 * (l - d)), -a / (4 * (l - d))]]
+    text = c_of(ROBOTS / "mecanum.yaml")
+    program = text + """
+#include <stdio.h>
+int main(void) {
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < MECANUM_WHEELS; j++)
+            printf("%a\\n", MECANUM_W[i][j]);
+    return 0;
+}
+"""
+    (tmp_path / "seed.c").write_text(program)
+    build = subprocess.run([CC, "-Wall", "-Werror", str(tmp_path / "seed.c"), "-o", str(tmp_path / "seed")],
+                           capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    printed = [float.fromhex(x) for x in subprocess.run([str(tmp_path / "seed")], capture_output=True,
+                                                        text=True, check=True).stdout.split()]
+    assert printed == [float(x) for row in exact for x in row]
+    assert "0.75, 0.75, -0.75, -0.75" in text  # the r row, as a person reads it
+
+
+def test_matrix_json_has_design_keys() -> None:
+    run = wheelsim("matrix", "robots/mecanum.yaml", "--json")
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert list(data) == ["robot", "wheels", "columns", "M", "W"]
+    assert data["W"][2] == [0.75, 0.75, -0.75, -0.75]
+    assert data == json.loads(wheelsim("matrix", "robots/mecanum.yaml", "--format", "json").stdout)
+
+
+def test_c_of_a_robot_without_driven_wheels_is_refused() -> None:
+    run = wheelsim("matrix", "tests/bad/degenerate/rank0_no_driven.yaml", "--format", "c")
+    assert run.returncode == 1 and "no driven wheels" in run.stderr and run.stdout == ""
