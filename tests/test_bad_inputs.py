@@ -210,6 +210,9 @@ def test_degenerate_json_is_valid(path: Path, args: list[str], capsys: pytest.Ca
 @pytest.mark.parametrize("fmt", ["text", "csv", "c"])
 def test_degenerate_matrix_formats_are_finite(path: Path, fmt: str, capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = run_main(["matrix", str(path), "--format", fmt, "--m"], capsys)
+    if fmt == "c" and path.stem == "rank0_no_driven":  # a zero-length C array is not C: refused instead
+        assert code == 1 and "no driven wheels" in err and out == "", err
+        return
     assert code == 0, err
     words = set(out.replace(",", " ").replace("{", " ").replace("}", " ").lower().split())
     assert not words & {"nan", "inf", "-inf"}, out
