@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..kinematics.jacobian import AXES, Analysis, Kinematics, describe
+from ..kinematics.limits import Extent, Limits
 from ..kinematics.steering import mobility
 from ..model.robot import Robot
 
@@ -125,6 +126,14 @@ def wheel_table(robot: Robot) -> str:
     header = ["#", "wheel", "type", "a [m]", f"theta [{unit}]", "dx [m]", "dy [m]", f"phi [{unit}]", "d [m]"]
     if all(w.d is None for w in robot.wheels):  # the castor offset column only where there is a castor
         rows, header = [r[:-1] for r in rows], header[:-1]
+    # limit columns only where some wheel gives that limit, so robots without limits read as before
+    for key, title in (("max_speed", "max_speed [rad/s]"), ("max_accel", "max_accel [rad/s^2]"),
+                       ("max_steer", f"max_steer [{unit}]"), ("max_steer_rate", f"max_steer_rate [{unit}/s]")):
+        values = [getattr(w, key) for w in robot.wheels]
+        if any(v is not None for v in values):
+            header.append(title)
+            for row, v in zip(rows, values):
+                row.append("-" if v is None else _fmt(v))
     return table(rows, header, right=set(range(len(header))) - {1, 2})
 
 
@@ -224,11 +233,20 @@ def info_text(robot: Robot, kin: Kinematics, an: Analysis) -> str:
 
 
 def inverse_dict(kin: Kinematics, twist: np.ndarray, omega: np.ndarray,
-                 steer: dict[str, float] | None = None) -> dict[str, Any]:
-    """The ``inverse --json`` document; ``steer`` maps steered wheels to angles in the file's unit."""
-    out = {"robot": kin.robot, "wheels": list(kin.wheels), "twist": twist.tolist(), "omega": omega.tolist()}
+                 steer: dict[str, float] | None = None, scale: float = 1.0,
+                 limited_by: list[str] | None = None, asked: np.ndarray | None = None) -> dict[str, Any]:
+    """The ``inverse --json`` document; ``steer`` maps steered wheels to angles in the file's unit.
+
+    ``twist`` is the twist the wheel speeds make: ``asked`` scaled by ``scale`` (1.0 within
+    the limits), ``limited_by`` the wheels at their max_speed.
+    """
+    out: dict[str, Any] = {"robot": kin.robot, "wheels": list(kin.wheels), "twist": twist.tolist(),
+                           "omega": omega.tolist()}
     if steer:
         out["steer"] = steer
+    out["scale"] = float(scale)
+    out["limited_by"] = list(limited_by or [])
+    out["asked"] = (twist if asked is None else asked).tolist()
     return out
 
 
@@ -242,3 +260,59 @@ def inverse_text(kin: Kinematics, twist: np.ndarray, omega: np.ndarray,
     if steer:
         return head + "\n" + table(rows, ["wheel", "omega [rad/s]", f"steer [{unit}]"])
     return head + "\n" + table([r[:2] for r in rows], ["wheel", "omega [rad/s]"])
+
+
+def _pair(lo: float, hi: float) -> list[float | None]:
+    return [lo + 0.0 if math.isfinite(lo) else None, hi + 0.0 if math.isfinite(hi) else None]
+
+
+def limits_dict(ext: Extent, radius: tuple[float, float] | None) -> dict[str, Any]:
+    """The ``info --json`` keys of a robot with speed limits: limits, box, fastest (and turning radius).
+
+    Unlimited values (a wheel without max_speed leaves a direction unbounded) are null.
+    """
+    out: dict[str, Any] = {
+        "limits": {axis: _pair(*ext.pure[axis]) for axis in AXES},
+        "box": {axis: _pair(*ext.box[axis]) for axis in AXES},
+        "fastest": None if ext.fastest is None else
+        {"u": ext.fastest[0], "v": ext.fastest[1], "speed": ext.fastest_speed,
+         "heading_deg": math.degrees(math.atan2(ext.fastest[1], ext.fastest[0]))},
+    }
+    if radius is not None:
+        out["min_turning_radius"] = {"left": radius[0] if math.isfinite(radius[0]) else None,
+                                     "right": radius[1] if math.isfinite(radius[1]) else None}
+    return out
+
+
+def _speed(x: float, unit: str) -> str:
+    return "unlimited" if not math.isfinite(x) else f"{_fmt(abs(x))} {unit}"
+
+
+def limits_text(ext: Extent, radius: tuple[float, float] | None) -> str:
+    """The extent of the achievable twists, for ``info``."""
+    u, v, r = ext.pure["u"], ext.pure["v"], ext.pure["r"]
+    lines = ["achievable twists (wheel speeds within max_speed; each motion alone, the others zero):",
+             f"  forward u:        {_speed(u[1], 'm/s')} forward, {_speed(u[0], 'm/s')} backward",
+             f"  lateral v:        {_speed(v[1], 'm/s')} left, {_speed(v[0], 'm/s')} right",
+             f"  yaw r:            {_speed(r[1], 'rad/s')} counter-clockwise, {_speed(r[0], 'rad/s')} clockwise"]
+    if ext.fastest is None:
+        lines.append("  fastest:          unlimited (some direction has no wheel with a max_speed)")
+    else:
+        fu, fv = ext.fastest
+        heading = math.degrees(math.atan2(fv, fu)) if ext.fastest_speed > 0 else 0.0
+        lines.append(f"  fastest:          {_fmt(ext.fastest_speed)} m/s translating at {_fmt(heading + 0.0)} deg "
+                     f"from forward (u = {_fmt(fu)}, v = {_fmt(fv)} m/s, r = 0)")
+    box = ", ".join(f"{axis} [{_fmt(lo) if math.isfinite(lo) else '-inf'}, {_fmt(hi) if math.isfinite(hi) else 'inf'}]"
+                    for axis, (lo, hi) in ext.box.items())
+    lines.append(f"  bounding box:     {box} (m/s, m/s, rad/s; a component may reach further when the others help)")
+    if radius is not None:
+        lines.append(f"  turning radius:   at least {_speed(radius[0], 'm')} turning left, {_speed(radius[1], 'm')} "
+                     "turning right (max_steer)")
+    return "\n".join(lines)
+
+
+def desaturation_text(limits: Limits, scale: float, limiting: np.ndarray) -> str:
+    """One line saying how a twist was scaled into the speed limits."""
+    names = [n for n, x in zip(limits.wheels, limiting) if x]
+    at = ", ".join(f"{n} ({_fmt(float(limits.max_speed[limits.wheels.index(n)]))} rad/s)" for n in names)
+    return (f"scaled by {scale:.6g} to stay within max_speed (direction kept): limited by {at}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from typing import Annotated
 
 import numpy as np
@@ -10,6 +11,7 @@ import typer
 
 from ..errors import KinematicsError, OptionError
 from ..kinematics.jacobian import Kinematics, analyze
+from ..kinematics.limits import Limits, desaturate, extent, steer_excess, turning_radius, twist_set
 from ..kinematics.steering import steered_kinematics
 from ..model.robot import WheelKind
 from ..model.robotfile import load_robot
@@ -63,11 +65,16 @@ def inverse(
     robot: RobotArg,
     twist: Annotated[str, typer.Option("--twist", metavar="U,V,R", help="Body twist u,v,r in m/s, m/s, rad/s.", show_default=False)],
     json_out: JsonOpt = False,
+    strict: Annotated[bool, typer.Option("--strict", help="Refuse a twist beyond the wheels' max_speed instead of "
+                                                          "scaling it down.")] = False,
 ) -> None:
     """Print the wheel speeds (rad/s) that make a body twist; refuse a twist the robot cannot make.
 
     Steered wheels are turned along their contact velocity (never more than 90 degrees from
-    their angle in the file: past that they reverse); their angles are printed too.
+    their angle in the file: past that they reverse); their angles are printed too. A twist
+    that needs a wheel beyond its max_speed is scaled down as a whole, keeping its
+    direction, so the busiest wheel sits at its limit (JSON "scale" and "limited_by");
+    --strict refuses it instead. A steering angle beyond max_steer is always refused.
 
     Example: wheelsim inverse robots/mecanum.yaml --twist 0,0.45,0
     """
@@ -78,12 +85,37 @@ def inverse(
         omega = kin.inverse(zeta)
     except KinematicsError as exc:
         raise exc.where("--twist") from None
+    lim = Limits.of(rob)
     names = [w.name for w in rob.wheels if w.type is WheelKind.STEERED]
+    rest = rob.arrays().theta[[w.type is WheelKind.STEERED for w in rob.wheels]]
+    excess = steer_excess(lim, rest, angles)
+    if np.any(excess > 1e-9):
+        j = int(np.argmax(excess))
+        unit = rob.angle_unit
+        k = 180 / np.pi if unit == "deg" else 1.0
+        raise KinematicsError(
+            f"robot {rob.name!r} cannot make twist ({', '.join(f'{x:g}' for x in zeta)}): wheel {names[j]!r} would "
+            f"steer {float(excess[j] + lim.max_steer[j]) * k:.4g} {unit} from its rest angle, beyond its max_steer "
+            f"{float(lim.max_steer[j]) * k:g} {unit}", source="--twist",
+            hint="turn less sharply for the speed (a smaller r for the same u), or see the turning radius in 'wheelsim info'")
+    scaled, scale, limiting = desaturate(omega, lim.max_speed)
+    s = float(scale)
+    if s < 1.0 and strict:
+        i = int(np.argmax(np.abs(omega) / lim.max_speed))
+        raise KinematicsError(
+            f"twist ({', '.join(f'{x:g}' for x in zeta)}) needs wheel {kin.wheels[i]!r} at {abs(omega[i]):.6g} rad/s, "
+            f"beyond its max_speed {lim.max_speed[i]:g} rad/s", source="--twist",
+            hint=f"the largest twist in this direction is ({', '.join(f'{x:.6g}' for x in zeta * s)}); "
+                 "without --strict it is scaled to that")
+    limited = [n for n, x in zip(kin.wheels, limiting) if x]
     steer = {n: float(np.degrees(x) if rob.angle_unit == "deg" else x) for n, x in zip(names, angles)}
     if json_out:
-        echo_json(report.inverse_dict(kin, zeta, omega, steer))
+        echo_json(report.inverse_dict(kin, zeta * s, scaled, steer, s, limited, zeta))
     else:
-        echo(report.inverse_text(kin, zeta, omega, steer, rob.angle_unit))
+        echo(report.inverse_text(kin, zeta * s, scaled, steer, rob.angle_unit))
+        if s < 1.0:
+            echo(report.desaturation_text(lim, s, limiting) + f"; asked for u = {zeta[0]:g} m/s, v = {zeta[1]:g} m/s, "
+                 f"r = {zeta[2]:g} rad/s")
 
 
 @app.command()
@@ -101,16 +133,31 @@ def info(
     Example: wheelsim info robots/mecanum.yaml --png mecanum-layout.png
     """
     rob = load_robot(robot)
+    kin = Kinematics.of(rob)
+    lim = Limits.of(rob)
+    ext = radius = ts = None
+    if lim.speed_limited:
+        ts = twist_set(rob, kin)
+        ext = extent(ts)
+        radius = turning_radius(ts)
     if png:
         from ..pictures.plot import write_layout_png
 
         write_layout_png(rob, png)
-    kin = Kinematics.of(rob)
+        if ts is not None and ext is not None:
+            from ..pictures.achievable import limits_png_path, write_limits_png
+
+            write_limits_png(rob, ts, ext, limits_png_path(png), length=kin.length)
+            print(f"wheelsim: note: achievable twists drawn to {limits_png_path(png)}", file=sys.stderr)
     an = analyze(kin)
     if json_out:
-        echo_json(report.info_dict(rob, kin, an))
+        doc = report.info_dict(rob, kin, an)
+        if ext is not None:
+            doc.update(report.limits_dict(ext, radius))
+        echo_json(doc)
     else:
-        echo(report.info_text(rob, kin, an))
+        text = report.info_text(rob, kin, an)
+        echo(text if ext is None else text + "\n" + report.limits_text(ext, radius))
     for text in report.unit_warnings(rob) + report.warnings(kin, an):
         warn(f"{robot}: {text}")
 

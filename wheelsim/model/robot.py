@@ -67,6 +67,9 @@ Finite = Annotated[float, Field(allow_inf_nan=False)]
 Length = Annotated[float, Field(ge=-MAX_SIZE, le=MAX_SIZE, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, le=MAX_SIZE, allow_inf_nan=False), AfterValidator(_not_tiny)]
 Name = Annotated[str, Field(pattern=NAME_PATTERN)]
+MAX_RATE = 1e6
+"""Largest speed, acceleration or steering rate a limit may give (per second, or per second squared)."""
+Rate = Annotated[float, Field(gt=0, le=MAX_RATE, allow_inf_nan=False)]
 
 _STRICT = ConfigDict(extra="forbid", frozen=True, strict=True)
 
@@ -87,6 +90,12 @@ class Wheel(BaseModel):
         phi: roller angle (roller wheels only), strictly between -90 and 90 degrees.
         d: castor offset from swivel axis to contact point, m (castors only).
         width: drawn width of the wheel, m (drawing only; default 0.4 a).
+        max_speed: the motor's largest wheel speed either way, rad/s (driven wheels only).
+        max_accel: the largest change of wheel speed, rad/s^2 (driven wheels only).
+        max_steer: the largest steering angle either side of ``theta``, in the file's angle
+            unit, above 0 and at most 180 degrees (steered wheels only; a car's sets its
+            minimum turning radius).
+        max_steer_rate: how fast a steered wheel turns, angle unit per second (steered wheels only).
     """
 
     model_config = _STRICT
@@ -106,6 +115,14 @@ class Wheel(BaseModel):
     d: Annotated[float, Field(ge=0, le=MAX_SIZE, allow_inf_nan=False)] | None = Field(
         default=None, validate_default=True, description="castor offset from swivel axis to contact point, m")
     width: Positive | None = Field(None, description="drawn wheel width, m (default 0.4 a)")
+    max_speed: Rate | None = Field(None, description="motor limit: largest wheel speed either way, rad/s "
+                                                     "(driven wheels only)")
+    max_accel: Rate | None = Field(None, description="motor limit: largest wheel acceleration, rad/s^2 "
+                                                     "(driven wheels only)")
+    max_steer: Rate | None = Field(None, description="largest steering angle either side of theta, in angle_unit, "
+                                                     "above 0 and at most 180 degrees (steered wheels only)")
+    max_steer_rate: Rate | None = Field(None, description="largest steering rate, angle_unit per second "
+                                                          "(steered wheels only)")
 
     @model_validator(mode="before")
     @classmethod
@@ -143,6 +160,29 @@ class Wheel(BaseModel):
         if value is not None:
             raise PydanticCustomError("wheel_type", f"only castors have an offset d; a {kind} wheel does not")
         return None
+
+
+    @field_validator("max_speed", "max_accel")
+    @classmethod
+    def _motor_limits_for_driven_wheels(cls, value: float | None, info: ValidationInfo) -> float | None:
+        if value is None:
+            return None
+        kind = info.data.get("type", "roller")
+        if kind == "castor":
+            raise PydanticCustomError("wheel_type", f"a castor has no motor, so no {info.field_name}; remove it")
+        if not info.data.get("driven", True):
+            raise PydanticCustomError("wheel_type", f"an undriven wheel (driven: false) has no motor, so no "
+                                                    f"{info.field_name}; remove it or make the wheel driven")
+        return value
+
+    @field_validator("max_steer", "max_steer_rate")
+    @classmethod
+    def _steering_limits_for_steered_wheels(cls, value: float | None, info: ValidationInfo) -> float | None:
+        kind = info.data.get("type", "roller")
+        if value is not None and kind != "steered":
+            raise PydanticCustomError("wheel_type", f"only steered wheels have {info.field_name}; a {kind} wheel "
+                                                    "does not steer")
+        return value
 
 
 class Body(BaseModel):
@@ -227,6 +267,13 @@ class Robot(BaseModel):
                     "at 90 degrees the rollers are parallel to the drive direction and the wheel cannot push",
                     {"path": ("wheels", i, "phi"), "phi": wheel.phi, "unit": self.angle_unit,
                      "limit": "90" if self.angle_unit == "deg" else "pi/2"})
+            half_turn = 180.0 if self.angle_unit == "deg" else math.pi
+            if wheel.max_steer is not None and wheel.max_steer > half_turn:
+                raise PydanticCustomError(
+                    "steer_range", "max_steer {value} {unit} is more than half a turn ({limit} {unit}); "
+                    "a wheel that may steer past that is unlimited: remove max_steer",
+                    {"path": ("wheels", i, "max_steer"), "value": wheel.max_steer, "unit": self.angle_unit,
+                     "limit": "180" if self.angle_unit == "deg" else "pi"})
         driven_dy = [w.dy for w in self.wheels if w.driven]
         if self.skid is not None and not (any(y > 0 for y in driven_dy) and any(y < 0 for y in driven_dy)):
             raise PydanticCustomError("skid_sides", "a skid model needs driven wheels on both sides (dy > 0 and dy < 0)",
