@@ -86,3 +86,7 @@ class ErrorFileError(WheelsimError):
 
 class LogFileError(WheelsimError):
     """An encoder log (CSV of time and wheel angles, ticks or speeds) that cannot be used."""
+
+
+class PathFileError(WheelsimError):
+    """A path file (CSV x,y[,psi] or YAML waypoints, for ``follow``) that cannot be used."""

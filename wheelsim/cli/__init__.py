@@ -25,6 +25,7 @@ app = typer.Typer(
 
 from . import (
     bridge_commands,  # noqa: E402,F401  (export, import)
+    follow_command,  # noqa: E402,F401  (registers follow)
     odometry_commands,  # noqa: E402,F401  (odometry, drift, umbmark, calibrate)
     picture_commands,  # noqa: E402,F401
     robot_commands,  # noqa: E402,F401  (registers matrix, inverse, info, schema)

@@ -21,29 +21,36 @@ CSV_BLOCK = 1 << 14
 
 
 
-def write_csv(traj: Trajectory, path: str | os.PathLike[str]) -> str:
+def write_csv(traj: Trajectory, path: str | os.PathLike[str],
+              extra: dict[str, np.ndarray] | None = None) -> str:
     """Write ``traj`` as CSV to ``path`` atomically; returns the path written.
 
     One header line (:meth:`Trajectory.columns`), then one row per t_k. Every number is
     written with the fewest digits that read back to the same float64 (Python's repr),
     -0.0 as 0.0; no index column, ``\n`` line ends. The bytes depend only on the numbers,
     so two runs of the same simulation give identical files.
+
+    ``extra`` appends columns (name -> (N+1,) values) after the trajectory's, e.g. the
+    reference point and cross-track error of ``wheelsim follow`` (names in EXTRA_COLUMNS,
+    which :func:`read_csv` accepts and ignores).
     """
     target = os.fspath(path)
+    extra = extra or {}
     with atomic_file(target, "w", encoding="ascii", newline="\n") as f:
-        f.write(",".join(traj.columns()) + "\n")
-        for text in _csv_blocks(traj):
+        f.write(",".join(traj.columns() + list(extra)) + "\n")
+        for text in _csv_blocks(traj, [np.asarray(v, dtype=float).reshape(-1, 1) for v in extra.values()]):
             f.write(text)
     return target
 
 
-def _csv_blocks(traj: Trajectory) -> Iterator[str]:
+def _csv_blocks(traj: Trajectory, extra: list[np.ndarray] | None = None) -> Iterator[str]:
     parts = [traj.t[:, None], traj.pose, traj.twist, traj.omega]
     if traj.slip is not None:
         parts.append(traj.slip)
     if traj.side_slip is not None:
         parts.append(traj.side_slip)
     parts += [a for a in (traj.steer, traj.swivel) if a is not None]
+    parts += extra or []
     width = sum(p.shape[1] for p in parts)
     rows = len(traj.t)
     block = np.empty((min(CSV_BLOCK, rows), width))
@@ -118,6 +125,9 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
                       tuple(groups["steer_"]), arrays["steer_"], tuple(groups["swivel_"]), arrays["swivel_"])
 
 
+EXTRA_COLUMNS = ("ref_x", "ref_y", "ref_psi", "cross_track")
+"""Trailing columns ``wheelsim follow`` adds (m, m, rad, m); read_csv skips them."""
+
 _GROUPS = ("omega_", "slip_", "side_slip_", "steer_", "swivel_")
 """Column groups after t,x,y,psi,u,v,r, in the order write_csv puts them."""
 
@@ -135,6 +145,8 @@ def _parse_header(header: list[str], source: str) -> dict[str, list[str]]:
     if tuple(header[:7]) != BASE_COLUMNS:
         raise TrajectoryFileError(f"header must start with {','.join(BASE_COLUMNS)}", source=source, line=1)
     rest = header[7:]
+    while rest and rest[-1] in EXTRA_COLUMNS:  # a follow's reference columns: not part of the run
+        rest.pop()
     groups: dict[str, list[str]] = {}
     for prefix in _GROUPS:
         names = []

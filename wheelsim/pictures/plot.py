@@ -125,10 +125,11 @@ def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np
 
 
 def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 640),
-               theta: np.ndarray | None = None) -> Any:
+               theta: np.ndarray | None = None, path: np.ndarray | None = None) -> Any:
     """The PNG's matplotlib Figure (for callers that want to add to it before saving).
 
     ``theta`` optionally gives per-state wheel angles (N+1, n) in radians (steering).
+    ``path`` optionally gives a path (P, 2) in m to draw under the trail (``wheelsim follow``).
     """
     fp = draw.footprint(robot)
     n_states = len(traj.t)
@@ -142,8 +143,13 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     # The gridspec fixes the axes' box (no layout engine), so its shape is known before drawing.
     pos = ax.get_position()
     box = draw.extent(fp, traj.pose, angles)
+    if path is not None:  # the asked path stays in view even where the robot did not get
+        box = (min(box[0], float(path[:, 0].min())), max(box[1], float(path[:, 0].max())),
+               min(box[2], float(path[:, 1].min())), max(box[3], float(path[:, 1].max())))
     limits = draw.equal_limits(box, (pos.width * size[0]) / (pos.height * size[1]), minimum=4 * fp.size / 3)
     path_axes(ax, traj, limits)
+    if path is not None:
+        ax.plot(path[:, 0], path[:, 1], color="0.55", linewidth=3.0, alpha=0.45, zorder=0.5, label="path asked")
     ax.set_title("path (footprint to scale; start, ghosts, end)", fontsize=9)
 
     import matplotlib as mpl
@@ -259,7 +265,8 @@ def _align_zero(left: Axes, right: Axes, values: np.ndarray) -> None:
 
 
 def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
-              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None) -> None:
+              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None,
+              follow_path: np.ndarray | None = None) -> None:
     """Write the PNG of a run to ``path`` atomically (temporary file beside it, then rename).
 
     Args:
@@ -268,9 +275,10 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
         path: target file; its directory must exist and be writable (else OutputError).
         size: (width, height) in pixels.
         theta: optional per-state wheel angles (N+1, n), radians, for steered wheels.
+        follow_path: optional path (P, 2), m, drawn under the trail (``wheelsim follow``).
     """
     size = check_size(size, "--png-size")
-    fig = figure_png(traj, robot, size, theta)
+    fig = figure_png(traj, robot, size, theta, follow_path)
     with atomic_file(os.fspath(path), "wb") as f:
         # No Software/date chunks: the same run gives the same bytes.
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})

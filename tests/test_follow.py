@@ -1,0 +1,188 @@
+"""``wheelsim follow``: controllers, limits in the loop, paths (DESIGN.md section 14).
+
+Geometry is checked against the path itself (distance from a circle's centre, from a
+square's sides), computed here, not against the controller's own cross-track numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path as FsPath
+
+import numpy as np
+import pytest
+from wheelsim.errors import KinematicsError, PathFileError
+from wheelsim.follow.loop import _step, follow
+from wheelsim.follow.path import load_path, make_path
+from wheelsim.model.robotfile import parse_robot
+from wheelsim.output.csvfile import read_csv
+
+from tests.cli_helpers import ROOT, assert_clean_refusal, wheelsim
+
+DIFF = parse_robot("""\
+name: diff
+wheels:
+  - {name: left,  type: fixed, a: 0.1, dx: 0, dy: 0.2, max_speed: 8}
+  - {name: right, type: fixed, a: 0.1, dx: 0, dy: -0.2, max_speed: 8}
+""", "<diff>")
+
+X_MECANUM = parse_robot("""\
+name: x
+wheels:
+  - {name: fl, a: 0.05, dx: 0.2,  dy: 0.15,  phi: -45, max_speed: 20, max_accel: 60}
+  - {name: fr, a: 0.05, dx: 0.2,  dy: -0.15, phi: 45,  max_speed: 20, max_accel: 60}
+  - {name: rl, a: 0.05, dx: -0.2, dy: 0.15,  phi: 45,  max_speed: 20, max_accel: 60}
+  - {name: rr, a: 0.05, dx: -0.2, dy: -0.15, phi: -45, max_speed: 20, max_accel: 60}
+""", "<x>")
+
+CAR_TEXT = """\
+name: car
+wheels:
+  - {name: rear_left,   type: fixed,   a: 0.05, dx: 0.0, dy: 0.1, max_speed: 20}
+  - {name: rear_right,  type: fixed,   a: 0.05, dx: 0.0, dy: -0.1, max_speed: 20}
+  - {name: front_left,  type: steered, driven: false, a: 0.05, dx: 0.3, dy: 0.1, max_steer: 30}
+  - {name: front_right, type: steered, driven: false, a: 0.05, dx: 0.3, dy: -0.1, max_steer: 30}
+"""
+
+
+def circle(radius: float, points: int = 400, laps: float = 1.0) -> np.ndarray:
+    t = np.linspace(0, 2 * math.pi * laps, int(points * laps) + 1)
+    return np.stack([radius * np.sin(t), radius * (1 - np.cos(t))], axis=1)  # starts at 0,0 heading +x, centre (0, R)
+
+
+def test_pure_pursuit_settles_onto_a_circle() -> None:
+    R = 1.5
+    path = make_path(circle(R, laps=2.0))
+    # start 0.3 m off the circle (outside), facing along it
+    res = follow(DIFF, path, speed=0.4, lookahead=0.4, initial=(0.0, -0.3, 0.0), dt=0.02)
+    assert res.controller == "pure-pursuit" and res.reached
+    pose = res.trajectory.pose
+    radius = np.hypot(pose[:, 0], pose[:, 1] - R)  # distance from the circle's centre
+    assert abs(radius[0] - (R + 0.3)) < 1e-12
+    second_lap = res.trajectory.t > res.time / 2
+    assert np.max(np.abs(radius[second_lap] - R)) < 2e-3
+
+
+def square_distance(xy: np.ndarray, side: float) -> np.ndarray:
+    """Distance of points from the boundary of the square [0, side]^2."""
+    x, y = xy[:, 0], xy[:, 1]
+    inside = (x >= 0) & (x <= side) & (y >= 0) & (y <= side)
+    to_edge = np.minimum.reduce([np.abs(x), np.abs(x - side), np.abs(y), np.abs(y - side)])
+    outside = np.hypot(np.maximum(0, np.maximum(-x, x - side)), np.maximum(0, np.maximum(-y, y - side)))
+    return np.where(inside, to_edge, outside)
+
+
+def test_holonomic_robot_follows_a_square_keeping_psi(tmp_path: FsPath) -> None:
+    file = tmp_path / "square.yaml"
+    file.write_text("- [0, 0, 30]\n- [2, 0, 30]\n- {x: 2, y: 2, psi: 30}\n- [0, 2, 30]\n- [0, 0, 30]\n")
+    path = load_path(file)
+    assert path.psi == pytest.approx(np.full(5, math.radians(30)))
+    res = follow(X_MECANUM, path, speed=0.4, tolerance=0.02)
+    assert res.controller == "pose" and res.reached
+    pose = res.trajectory.pose
+    assert np.max(np.abs(np.degrees(pose[:, 2]) - 30.0)) < 1e-9  # starts at psi 30 and never turns
+    # on the square within a few centimetres (sharp corners: the robot rounds them slightly)
+    assert np.max(square_distance(pose[:, :2], 2.0)) < 0.05
+    # the motor limits hold at every step, and max_accel slews: |delta omega| <= 60 dt
+    omega = res.trajectory.omega
+    assert np.max(np.abs(omega)) <= 20 + 1e-9
+    assert np.max(np.abs(np.diff(omega, axis=0))) <= 60 * 0.01 + 1e-9
+
+
+def test_a_closed_path_returns_to_the_start(tmp_path: FsPath) -> None:
+    path = load_path(ROOT / "paths" / "figure8.csv")
+    assert path.closed
+    for robot in (DIFF, X_MECANUM):
+        res = follow(robot, path, speed=0.5, tolerance=0.05)
+        assert res.reached
+        end = res.trajectory.pose[-1, :2]
+        assert math.dist(end, path.xy[0]) <= 0.05
+        assert res.trajectory.distance > 0.9 * path.length  # it went round, not stopped at the start
+
+
+def test_car_refuses_a_corner_tighter_than_its_minimum_radius(tmp_path: FsPath) -> None:
+    car = parse_robot(CAR_TEXT, "<car>")
+    square = make_path([[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]], source="square")
+    with pytest.raises(KinematicsError) as err:
+        follow(car, square, lookahead=0.5)
+    # R_min = 0.3 / tan 30 deg + 0.1 = 0.6196 m; a right-angle corner at lookahead 0.5 m asks for 0.5 / sqrt(2)
+    assert "0.62 m" in str(err.value) and "0.354 m" in str(err.value), str(err.value)
+    # with a lookahead of sqrt(2) R_min or more the corner is a turn it can make
+    res = follow(car, square, lookahead=0.9)
+    assert res.reached and res.min_radius == pytest.approx(0.3 / math.tan(math.radians(30)) + 0.1)
+    steer = np.degrees(res.trajectory.steer)
+    assert np.max(np.abs((steer + 90) % 180 - 90)) <= 30 + 1e-9
+
+
+def test_trajectory_is_run_s_integrator_of_the_applied_twists() -> None:
+    res = follow(DIFF, make_path(circle(1.0)), speed=0.5)
+    traj = res.trajectory
+    x, y, psi = traj.pose[0]
+    dt = float(traj.t[1] - traj.t[0])
+    for k in range(traj.steps):
+        x, y, psi = _step(x, y, psi, *traj.twist[k], dt)
+    assert np.allclose([x, y, psi], traj.pose[-1], atol=1e-9)
+
+
+def test_run_csv_is_a_path_and_errors_name_file_and_line(tmp_path: FsPath) -> None:
+    result = wheelsim("run", "robots/differential.yaml", "--omega", "1,2", "--duration", "3", "--no-png", "--no-gif",
+                      "--csv", str(tmp_path / "run.csv"))
+    assert result.returncode == 0, result.stderr
+    path = load_path(tmp_path / "run.csv")
+    assert len(path.xy) == 31 and path.psi is not None
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("- [0, 0]\n- [1, x]\n")
+    with pytest.raises(PathFileError) as err:
+        load_path(bad)
+    assert "bad.yaml:2" in str(err.value) and "[1]" in str(err.value)
+    nocols = tmp_path / "p.csv"
+    nocols.write_text("a,b\n1,2\n")
+    with pytest.raises(PathFileError, match="no x and y"):
+        load_path(nocols)
+    one = tmp_path / "one.csv"
+    one.write_text("x,y\n1,1\n1,1\n")
+    with pytest.raises(PathFileError, match="two distinct points"):
+        load_path(one)
+
+
+def test_cli_follow_writes_run_outputs_and_json(tmp_path: FsPath) -> None:
+    robot = tmp_path / "x.yaml"
+    robot.write_text("name: x\nwheels:\n" + "\n".join(
+        f"  - {{name: {n}, a: 0.05, dx: {dx}, dy: {dy}, phi: {phi}, max_speed: 20}}"
+        for n, dx, dy, phi in (("fl", 0.2, 0.15, -45), ("fr", 0.2, -0.15, 45), ("rl", -0.2, 0.15, 45),
+                               ("rr", -0.2, -0.15, -45))) + "\n")
+    result = wheelsim("follow", str(robot), "--path", "paths/square.yaml", "--out", str(tmp_path), "--json",
+                      "--no-gif", "--dt", "0.02")
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(result.stdout)
+    assert doc["reached"] is True and doc["controller"] == "pose"
+    assert 0 < doc["max_cross_track"] < 0.05 and 0 < doc["rms_cross_track"] <= doc["max_cross_track"]
+    csv = FsPath(doc["files"]["csv"])
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[-4:] == ["ref_x", "ref_y", "ref_psi", "cross_track"]
+    traj = read_csv(csv, robot="x")  # plot and animate can read it back
+    assert traj.steps == doc["steps"]
+    from PIL import Image
+
+    with Image.open(doc["files"]["png"]) as im:
+        assert im.size == (1280, 640)
+    # a goal not reached in time: said on stderr, reached false
+    late = wheelsim("follow", str(robot), "--path", "paths/square.yaml", "--out", str(tmp_path), "--json",
+                    "--no-gif", "--no-png", "--duration", "2")
+    assert late.returncode == 0 and json.loads(late.stdout)["reached"] is False
+    assert "goal not reached within 2 s" in late.stderr
+
+
+def test_cli_follow_refusals_are_one_line(tmp_path: FsPath) -> None:
+    car = tmp_path / "car.yaml"
+    car.write_text(CAR_TEXT)
+    result = wheelsim("follow", str(car), "--path", "paths/square.yaml", "--out", str(tmp_path), "--lookahead", "0.5")
+    assert_clean_refusal(result, 1, "paths/square.yaml", "minimum turning radius")
+    assert not any(tmp_path.glob("*.csv"))
+    result = wheelsim("follow", str(car), "--path", "paths/square.yaml", "--controller", "pose", "--out", str(tmp_path))
+    assert_clean_refusal(result, 1, "--controller", "pose controller")
+    result = wheelsim("follow", str(car), "--path", "paths/square.yaml", "--speed", "-1", "--out", str(tmp_path))
+    assert_clean_refusal(result, 1, "--speed")
+    result = wheelsim("follow", str(car), "--path", str(tmp_path / "missing.csv"), "--out", str(tmp_path))
+    assert_clean_refusal(result, 1, "missing.csv", "not found")

@@ -1,0 +1,1 @@
+"""Driving to a goal: paths, controllers (pose error -> twist) and the closed loop over the integrator."""

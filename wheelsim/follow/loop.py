@@ -1,0 +1,411 @@
+"""The closed loop: every control step a controller's twist, inverse kinematics with the motor
+limits, and one exact SE(2) step (DESIGN.md section 14).
+
+Pure numpy and math; no I/O. Frames: poses (x, y, psi) in the ground frame I (m, m, rad),
+twists (u, v, r) in the body frame B. The loop is per step by nature (the next twist depends
+on the pose the last one reached), so each step is kept to a few scalar operations and
+small array products; the trajectory written is then ``integrate`` of the applied twists,
+the very integrator ``run`` uses (the loop's own scalar step is its closed form, and a test
+checks the two agree to round-off).
+
+Controllers:
+
+``pure-pursuit`` (differential drives, cars, anything that moves along its x axis)
+    Aim at the path point a lookahead L further along the path than the nearest point;
+    drive the arc through it tangent to the heading, curvature kappa = 2 y_B / d^2 (y_B the
+    point's body-frame lateral offset, d its distance). A car's steering limits bound kappa
+    (its minimum turning radius); a path that needs a tighter turn is refused up front.
+``pose`` (omnidirectional robots: mecanum, omni, swerve)
+    Translate toward the same lookahead point at the asked speed and turn the heading
+    toward the path's psi (or hold the start heading when the path gives none) with a
+    proportional gain: r = K_PSI * (psi_ref - psi), wrapped to half a turn.
+
+Both slow down over the last lookahead before the goal (to at least MIN_SPEED_FRACTION
+of the speed) and stop when the goal is within the tolerance.
+
+Limits, every step: the controller's twist is desaturated as a whole into max_speed
+(WPILib's desaturateWheelSpeeds); steering angles are clipped to max_steer and slewed at
+max_steer_rate; the change of wheel speeds is scaled as a whole to stay within max_accel
+(the controller plans within the motors' acceleration, so the twist changes along the asked
+direction). Where steering or acceleration kept the wheels from the asked twist, the twist
+applied is the least-squares twist of what the wheels do.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import KinematicsError, OptionError
+from ..kinematics.drive import Drive
+from ..kinematics.jacobian import Kinematics, contact_rows
+from ..kinematics.limits import Limits, curvature_limits, twist_set
+from ..kinematics.steering import STILL
+from ..model.robot import Robot
+from ..simulation.integrate import integrate
+from ..simulation.timegrid import grid_times, step_count
+from ..simulation.trajectory import Trajectory
+from .path import Path
+
+CONTROLLERS = ("auto", "pure-pursuit", "pose")
+K_PSI = 2.0
+"""Heading gain of the pose controller, rad/s per rad of heading error."""
+MIN_SPEED_FRACTION = 0.1
+"""Near the goal the speed falls in proportion to the distance left, but not below this fraction."""
+MAX_FOLLOW_STEPS = 2_000_000
+"""Most control steps one follow may take."""
+
+
+@dataclass(frozen=True)
+class FollowResult:
+    """A followed path.
+
+    Attributes:
+        trajectory: the run (t, pose, twist, omega, steer...), as ``run`` makes it.
+        reference: (N+1, 3) the nearest path point (x, y, m) and the path's psi there (rad; NaN
+            when the path gives none) at each state.
+        cross_track: (N+1,) signed distance from the path, m, left of it positive.
+        reached: whether the goal came within the tolerance.
+        time: s, when it was reached (else the last time simulated).
+        controller: the controller used; lookahead: m; speed: m/s asked.
+        desaturated: steps whose twist was scaled into the speed limits.
+        min_radius: the robot's minimum turning radius (m), inf when unlimited.
+    """
+
+    trajectory: Trajectory
+    reference: np.ndarray
+    cross_track: np.ndarray
+    reached: bool
+    time: float
+    controller: str
+    lookahead: float
+    speed: float
+    desaturated: int
+    min_radius: float
+
+    @property
+    def max_cross_track(self) -> float:
+        return float(np.max(np.abs(self.cross_track)))
+
+    @property
+    def rms_cross_track(self) -> float:
+        return float(np.sqrt(np.mean(self.cross_track**2)))
+
+
+def default_lookahead(robot: Robot, speed: float) -> float:
+    """Twice the robot's characteristic length, and at least one second of travel at the speed... capped
+    below by 0.2 m: long enough to be smooth, short enough to keep to the path."""
+    kin = Kinematics.of(robot)
+    return max(0.2, 2.0 * kin.length, min(speed * 1.0, 4.0 * kin.length))
+
+
+def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float = 0.5, lookahead: float | None = None,
+           tolerance: float = 0.05, duration: float | None = None, dt: float = 0.01,
+           initial: tuple[float, float, float] | np.ndarray | None = None) -> FollowResult:
+    """Drive ``robot`` along ``path`` until the goal is within ``tolerance`` or ``duration`` runs out.
+
+    Args:
+        robot: the robot (its limits in the file apply).
+        path: the path (ground frame).
+        controller: ``auto`` (``pose`` for robots that can make every twist, else
+            ``pure-pursuit``), ``pure-pursuit`` or ``pose``.
+        speed: m/s asked along the path (limits may scale it down).
+        lookahead: m (default :func:`default_lookahead`).
+        tolerance: m, how close to the goal counts as reached.
+        duration: s, the longest it may try (default: three times the path at the speed, plus 10 s).
+        dt: control and integration step, s.
+        initial: start pose (x m, y m, psi rad); default the path's first point, heading along
+            its first segment (or the path's psi there).
+
+    Raises:
+        KinematicsError: the robot cannot follow this path (a turn tighter than its minimum
+            radius, a controller it cannot use). OptionError: bad values.
+    """
+    for name, value in (("speed", speed), ("tolerance", tolerance), ("dt", dt)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise OptionError(f"must be a positive number, got {value!r}", source=name)
+    if controller not in CONTROLLERS:
+        raise OptionError(f"unknown controller {controller!r}", source="controller",
+                          hint="choose " + ", ".join(CONTROLLERS))
+    L = default_lookahead(robot, speed) if lookahead is None else float(lookahead)
+    if not (math.isfinite(L) and L > 0):
+        raise OptionError(f"must be a positive distance, got {lookahead!r}", source="lookahead")
+    total = 3.0 * path.length / speed + 10.0 if duration is None else float(duration)
+    n_max = step_count(round(total / dt) * dt if duration is None else total, dt)
+    if n_max > MAX_FOLLOW_STEPS:
+        raise OptionError(f"{n_max:,} control steps; at most {MAX_FOLLOW_STEPS:,}", source="duration",
+                          hint="a larger dt or a shorter duration")
+
+    kin = Kinematics.of(robot)
+    kin.require_driven()
+    lim = Limits.of(robot)
+    ts = twist_set(robot, kin)
+    basis = ts.basis
+    kind = ("pose" if ts.dimension == 3 else "pure-pursuit") if controller == "auto" else controller
+    if kind == "pose" and ts.dimension < 3:
+        raise KinematicsError(f"robot {robot.name!r} cannot make every twist (it moves in {ts.dimension} of 3 "
+                              "directions), so the pose controller cannot steer it", source="controller",
+                              hint="use --controller pure-pursuit")
+    ur = basis[[0, 2], :]
+    if kind == "pure-pursuit" and np.linalg.matrix_rank(ur, tol=1e-9) < 2:
+        raise KinematicsError(f"robot {robot.name!r} cannot drive forward and turn independently, so pure "
+                              "pursuit cannot steer it", source="controller")
+    forward = np.array([1.0, 0.0, 0.0])
+    k_lo, k_hi = curvature_limits(ts, forward) if len(ts.G) else (-math.inf, math.inf)
+    min_radius = 1.0 / max(-1.0 / k_lo if k_lo < 0 else 0.0, 1.0 / k_hi if k_hi > 0 else 0.0, 1e-300) \
+        if math.isfinite(k_lo) or math.isfinite(k_hi) else 0.0
+    min_radius = max(1.0 / k_hi if math.isfinite(k_hi) else 0.0, -1.0 / k_lo if math.isfinite(k_lo) else 0.0)
+    if kind == "pure-pursuit" and min_radius > 0:
+        need, where = path.tightest_turn(L)
+        if need < min_radius * (1 - 1e-6):
+            raise KinematicsError(
+                f"robot {robot.name!r} cannot follow {path.source}: near ({where[0]:.3g}, {where[1]:.3g}) m the path "
+                f"turns with a radius of {need:.3g} m at lookahead {L:.3g} m, tighter than its minimum turning radius "
+                f"{min_radius:.3g} m (set by max_steer)", source="path",
+                hint=f"a smoother path, or a longer --lookahead (a right-angle corner needs at least "
+                     f"{math.sqrt(2) * min_radius:.3g} m)")
+
+    eta = _initial(path, initial)
+    steered = drive = modules = None
+    if any(w.type == "steered" for w in robot.wheels):
+        drive = Drive(robot)
+        modules = _Modules(robot, kin)
+        steered = modules.rest.copy()
+    steer_slewed = bool(np.isfinite(lim.max_steer_rate).any())
+    k_ct = 2.0 * speed / L
+    n = len(kin.wheels)
+    M, W = kin.M, kin.W
+    max_speed = lim.max_speed
+    accel = lim.max_accel * dt
+    steer_rate = lim.max_steer_rate * dt
+    speed_limited, accel_limited = lim.speed_limited, lim.accel_limited
+    twists = np.empty((n_max, 3))
+    omegas = np.empty((n_max, n))
+    steers = None if drive is None else np.empty((n_max, len(drive.steered)))
+    refs = np.full((n_max + 1, 3), np.nan)
+    cross = np.empty(n_max + 1)
+    omega_prev = np.zeros(n)
+    goal = path.xy[-1]
+    x, y, psi = (float(c) for c in eta)
+    psi_hold = psi
+    prog = 0.0
+    desaturated = 0
+    reached = False
+    lstsq_ur = np.linalg.pinv(ur)  # (k, 2): the twist in the set's subspace with given u, r
+    steps = n_max
+    for k in range(n_max + 1):
+        s_near, ref, ct = _nearest(path, x, y, prog, L)
+        prog = s_near
+        refs[k, :2] = ref
+        cross[k] = ct
+        psi_ref = path.at(s_near)[1] if path.psi is not None else None
+        if psi_ref is not None:
+            refs[k, 2] = psi_ref
+        remaining = path.length - s_near
+        to_goal = math.hypot(goal[0] - x, goal[1] - y)
+        if remaining <= L + tolerance and to_goal <= tolerance:
+            reached, steps = True, k
+            break
+        if k == n_max:
+            break
+        target, _ = path.at(s_near + L)
+        v_ask = speed * (min(1.0, max(MIN_SPEED_FRACTION, to_goal / L)) if remaining <= L else 1.0)
+        c, s = math.cos(psi), math.sin(psi)
+        ex, ey = target[0] - x, target[1] - y
+        if kind == "pure-pursuit":
+            xb, yb = c * ex + s * ey, -s * ex + c * ey
+            d2 = xb * xb + yb * yb
+            kappa = 2.0 * yb / d2 if d2 > 1e-18 else 0.0
+            kappa = min(max(kappa, k_lo * (1 - 1e-9)), k_hi * (1 - 1e-9))
+            zeta = basis @ (lstsq_ur @ np.array([v_ask, kappa * v_ask]))
+        else:
+            if remaining <= L:  # the last stretch: straight for the goal
+                gx, gy = goal[0] - x, goal[1] - y
+                dist = math.hypot(gx, gy)
+                vx, vy = (v_ask * gx / dist, v_ask * gy / dist) if dist > 1e-12 else (0.0, 0.0)
+            else:  # along the path's tangent, pulled back onto it in proportion to the cross-track error
+                tx, ty = path.tangent(s_near)
+                vx = v_ask * tx + k_ct * (ref[0] - x)
+                vy = v_ask * ty + k_ct * (ref[1] - y)
+            want = psi_hold if psi_ref is None else psi_ref
+            err = (want - psi + math.pi) % (2 * math.pi) - math.pi
+            zeta = np.array([c * vx + s * vy, -s * vx + c * vy, K_PSI * err])
+        exact = True  # the wheels make zeta (times the desaturation scale) exactly
+        if modules is None:
+            omega = M @ zeta
+        else:
+            omega, target_steer = modules.inverse(zeta, steered)  # type: ignore[arg-type]
+            limited = _limit_steer(target_steer, modules.rest, lim.max_steer)
+            if steer_slewed:
+                limited = steered + np.clip(limited - steered, -steer_rate, steer_rate)
+            exact = bool(np.all(limited == target_steer))
+            steered = limited
+        worst = float(np.max(np.abs(omega) / max_speed)) if speed_limited else 0.0
+        scale = 1.0
+        if worst > 1.0:
+            scale = 1.0 / worst
+            omega = omega * scale
+            desaturated += 1
+        if accel_limited:
+            # the controller asks for no more than max_accel allows: the whole change of wheel
+            # speeds is scaled by one factor (desaturation of the acceleration), so the twist
+            # changes along the asked direction instead of wheel by wheel
+            gap = omega - omega_prev
+            over = float(np.max(np.abs(gap) / accel))
+            if over > 1.0:
+                omega = omega_prev + gap / over
+                exact = False
+        omega_prev = omega
+        if exact:
+            applied = zeta * scale
+        elif modules is None:
+            applied = W @ omega
+        else:  # the wheels did not do what was asked: the least-squares twist of what they do
+            applied = modules.forward(omega, steered)  # type: ignore[arg-type]
+        twists[k] = applied
+        omegas[k] = omega
+        if steers is not None:
+            steers[k] = steered
+        x, y, psi = _step(x, y, psi, float(applied[0]), float(applied[1]), float(applied[2]), dt)
+    if steps == 0:
+        raise KinematicsError(f"the robot starts at the goal of {path.source} (within {tolerance:g} m): nothing to follow",
+                              source="path")
+    traj = _trajectory(robot, kin, eta, twists[:steps], omegas[:steps], None if steers is None else steers[:steps],
+                       drive, dt)
+    return FollowResult(traj, refs[:steps + 1], cross[:steps + 1], reached, float(traj.t[-1]), kind, L, float(speed),
+                        desaturated, min_radius if min_radius > 0 else math.inf)
+
+
+class _Modules:
+    """Lean per-step kinematics of a robot with steered wheels (one twist at a time).
+
+    The flip rule of :func:`wheelsim.kinematics.steering.steering_angles` and the rows of
+    :func:`wheelsim.kinematics.jacobian.system`, written for a single twist so a control
+    step costs a few small array operations instead of a general batched solve.
+    """
+
+    def __init__(self, robot: Robot, kin: Kinematics) -> None:
+        w = robot.arrays()
+        self.steered = np.array([k == "steered" for k in w.kind])
+        self.fixed = np.array([k == "fixed" for k in w.kind])
+        self.rest = w.theta[self.steered]
+        self.a, self.dx, self.dy = w.a, w.dx, w.dy
+        self.driven = np.asarray(w.driven, dtype=bool)
+        self.theta = w.theta.copy()
+        # driven wheels in kin.wheels order: which of them steer, and their index among all wheels
+        self.index = np.flatnonzero(self.driven)
+        self.driven_steered = self.steered[self.index]
+        self.M_rest = kin.M
+        self.S_fixed = kin.S[[n in {nm for nm, f in zip(w.names, self.fixed) if f} for n in kin.sliding_wheels]] \
+            if len(kin.S) else np.zeros((0, 3))
+
+    def inverse(self, zeta: np.ndarray, current: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Wheel speeds (n,) of the driven wheels and steering angles (m,) for twist (3,)."""
+        u, v, r = float(zeta[0]), float(zeta[1]), float(zeta[2])
+        st = self.steered
+        vx = u - r * self.dy[st]
+        vy = v + r * self.dx[st]
+        raw = np.arctan2(vy, vx)
+        delta = (raw - current + np.pi / 2) % np.pi - np.pi / 2
+        steer = np.where(np.hypot(vx, vy) > STILL, current + delta, current)
+        omega = self.M_rest @ zeta
+        if self.driven_steered.any():
+            rolling = (np.cos(steer) * vx + np.sin(steer) * vy) / self.a[st]
+            omega[self.driven_steered] = rolling[self.driven[st]]
+        return omega, steer
+
+    def forward(self, omega: np.ndarray, steer: np.ndarray) -> np.ndarray:
+        """The least-squares twist (3,) of wheel speeds (n,) at steering angles (m,)."""
+        theta = self.theta.copy()
+        theta[self.steered] = steer
+        X, Y = contact_rows(theta, self.dx, self.dy)
+        rows = [self.M_rest[~self.driven_steered], (X / self.a[:, None])[self.driven & self.steered],
+                self.S_fixed, (Y / self.a[:, None])[self.steered]]
+        values = [omega[~self.driven_steered], omega[self.driven_steered], np.zeros(len(self.S_fixed)),
+                  np.zeros(int(self.steered.sum()))]
+        A = np.vstack(rows)
+        return np.linalg.lstsq(A, np.concatenate(values), rcond=None)[0]
+
+
+def _initial(path: Path, initial: tuple[float, float, float] | np.ndarray | None) -> np.ndarray:
+    if initial is not None:
+        eta = np.asarray(initial, dtype=float)
+        if eta.shape != (3,) or not np.all(np.isfinite(eta)):
+            raise OptionError(f"initial pose must be 3 finite numbers (x m, y m, psi rad), got {initial!r}",
+                              source="initial")
+        return eta
+    d = path.xy[1] - path.xy[0]
+    psi = float(path.psi[0]) if path.psi is not None else math.atan2(d[1], d[0])
+    return np.array([path.xy[0, 0], path.xy[0, 1], psi])
+
+
+def _limit_steer(steer: np.ndarray, rest: np.ndarray, max_steer: np.ndarray) -> np.ndarray:
+    """Steering angles clipped to rest +- max_steer (modulo half a turn: a reversed wheel counts as straight)."""
+    delta = (steer - rest + np.pi / 2) % np.pi - np.pi / 2
+    return steer - delta + np.clip(delta, -max_steer, max_steer)
+
+
+def _step(x: float, y: float, psi: float, u: float, v: float, r: float, dt: float) -> tuple[float, float, float]:
+    """One exact SE(2) step of a held twist: integrate's closed form, in scalars (no array overhead)."""
+    h = 0.5 * r * dt
+    sinc = math.sin(h) / h if abs(h) > 1e-6 else 1.0 - h * h / 6.0
+    m = psi + h
+    c, s = math.cos(m), math.sin(m)
+    k = dt * sinc
+    return x + k * (c * u - s * v), y + k * (s * u + c * v), psi + 2.0 * h
+
+
+def _nearest(path: Path, x: float, y: float, prog: float, L: float) -> tuple[float, np.ndarray, float]:
+    """Nearest path point to (x, y) among segments near the progress ``prog`` (m of arclength):
+    (its arclength, the point (2,), signed cross-track distance, left positive).
+
+    Searching only from a lookahead behind to two ahead keeps a figure-8's crossing from
+    jumping the robot to the other loop.
+    """
+    s = path.s
+    i0 = max(int(np.searchsorted(s, prog - L, side="right")) - 1, 0)
+    i1 = min(int(np.searchsorted(s, prog + 2 * L + 1e-9, side="right")), len(s) - 1)
+    i1 = max(i1, i0 + 1)
+    a = path.xy[i0:i1]
+    d = path.xy[i0 + 1:i1 + 1] - a
+    seg2 = np.einsum("ij,ij->i", d, d)
+    px, py = x - a[:, 0], y - a[:, 1]
+    f = np.clip((px * d[:, 0] + py * d[:, 1]) / seg2, 0.0, 1.0)
+    qx, qy = a[:, 0] + f * d[:, 0], a[:, 1] + f * d[:, 1]
+    dist2 = (x - qx) ** 2 + (y - qy) ** 2
+    j = int(np.argmin(dist2))
+    side = d[j, 0] * (y - qy[j]) - d[j, 1] * (x - qx[j])
+    dist = math.sqrt(float(dist2[j]))
+    return float(s[i0 + j] + f[j] * math.sqrt(seg2[j])), np.array([qx[j], qy[j]]), dist if side >= 0 else -dist
+
+
+def _trajectory(robot: Robot, kin: Kinematics, eta: np.ndarray, twists: np.ndarray, omegas: np.ndarray,
+                steers: np.ndarray | None, drive: Drive | None, dt: float) -> Trajectory:
+    """The Trajectory of the applied twists: poses by ``integrate`` (run's exact integrator)."""
+    steps = len(twists)
+    pose = integrate(twists, dt, eta, "exact")
+    t = grid_times(steps, steps * dt)
+
+    def extend(a: np.ndarray) -> np.ndarray:
+        return np.vstack([a, a[-1:]])
+
+    twist, omega = extend(twists), extend(omegas)
+    slip = side = None
+    side_wheels: tuple[str, ...] = ()
+    steer = None
+    if drive is not None and steers is not None:
+        steer = extend(steers)
+        rolling, side_slip = drive.slips(omega, twist, steer)
+        slip = rolling if len(kin.M) > np.linalg.matrix_rank(kin.M) else None
+        side = side_slip if side_slip.size else None
+        side_wheels = kin.sliding_wheels
+    else:
+        if len(kin.M) > np.linalg.matrix_rank(kin.M):
+            slip = omega - twist @ kin.M.T
+        if len(kin.S):
+            side = twist @ kin.S.T
+            side_wheels = kin.sliding_wheels
+    return Trajectory(robot.name, kin.wheels, t, pose, twist, omega, slip, side_wheels, side,
+                      steer_wheels=() if drive is None else drive.steered, steer=steer)
