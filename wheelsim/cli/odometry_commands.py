@@ -228,3 +228,84 @@ def _drift_text(s: dict[str, Any]) -> str:
         f" (predicted {pe['a'] * 1000:.4g} x {pe['b'] * 1000:.4g} mm at {math.degrees(pe['angle']):.4g} deg)",
         "wrote:        " + ", ".join(s["files"].values()),
     ])
+
+
+def _write_target(path: str | None, *inputs: str) -> None:
+    """Refuse a --write path that is a directory or one of the command's inputs."""
+    if path is None:
+        return
+    check_target(path)
+    for given in inputs:
+        if os.path.exists(path) and os.path.exists(given) and os.path.samefile(path, given):
+            raise OptionError("would overwrite an input file", source=path, hint="write the corrected robot elsewhere")
+    prepare_dir(os.path.dirname(path) or ".")
+
+
+@app.command()
+def umbmark(
+    robot: RobotArg,
+    errors: ErrorsOpt,
+    side: Annotated[float, typer.Option("--side", metavar="METRES", help="Side of the square, m.")] = 4.0,
+    runs: Annotated[int, typer.Option("--runs", metavar="N", help="Runs each way (Borenstein and Feng: 5).")] = 5,
+    speed: Annotated[float, typer.Option("--speed", metavar="M/S", help="Forward speed on the legs, m/s.")] = 0.4,
+    turn_rate: Annotated[float, typer.Option("--turn-rate", metavar="RAD/S", help="Turn rate at the corners.")] = 0.5,
+    dt: Annotated[float, typer.Option("--dt", metavar="SECONDS", help="Time step, s.")] = 0.01,
+    seed: Annotated[int | None, typer.Option("--seed", metavar="N", show_default=False,
+                                             help="Seed [default: the error file's seed].")] = None,
+    write: Annotated[str | None, typer.Option("--write", metavar="FILE", show_default=False,
+                                              help="Write the corrected robot file (differential drives).")] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """UMBmark: Borenstein and Feng's bidirectional square test (5 runs each way) on the
+    error file's robot, and for a differential drive the corrections of its wheel diameter
+    ratio E_d and track E_b.
+
+    Return errors are true minus odometry position, m. E_max,syst is the larger distance of
+    the clockwise and counter-clockwise centroids from the start.
+
+    Example: wheelsim umbmark robots/differential.yaml --errors errors.yaml --side 4 --write fixed.yaml
+    """
+    from ..model.robotfile import robot_text
+    from ..odometry.errorfile import load_errors
+    from ..odometry.umbmark import umbmark as square_test
+
+    rob = load_robot(robot)
+    model = load_errors(errors)
+    tol = model.resolve(rob)
+    _write_target(write, robot, errors)
+    result = _flags(lambda: square_test(rob, tol, model.seed if seed is None else seed, side, runs, speed, turn_rate, dt))
+    if write is not None and result.corrected is None:
+        raise OptionError(f"robot {rob.name!r} is not a differential drive: UMBmark's corrections (E_d, E_b) "
+                          "do not apply", source="--write")
+    summary: dict[str, Any] = {
+        "robot": rob.name, "side": side, "runs_each_way": runs,
+        "cw_centroid": result.cw_centroid.tolist(), "ccw_centroid": result.ccw_centroid.tolist(),
+        "e_max_syst": result.e_max_syst, "e_d": result.e_d, "e_b": result.e_b,
+        "corrected": None, "cw_errors": result.cw.tolist(), "ccw_errors": result.ccw.tolist(),
+    }
+    if result.corrected is not None:
+        driven = [w for w in result.corrected.wheels if w.driven]
+        summary["corrected"] = {"wheels": {w.name: {"a": w.a, "dy": w.dy} for w in driven},
+                                "track": abs(driven[0].dy - driven[1].dy), "file": write}
+    if write is not None and result.corrected is not None:
+        write_text(write, robot_text(result.corrected, f"{rob.name}, corrected by wheelsim umbmark (Borenstein & Feng "
+                                                       f"1996) from {robot}:\nE_d = {result.e_d!r}, E_b = {result.e_b!r}"))
+    if json_out:
+        echo_json(summary)
+        return
+    lines = [
+        f"robot:        {rob.name} (square of {side:g} m, {runs} runs each way)",
+        f"cw centroid:  x = {result.cw_centroid[0] * 1000:.4g} mm, y = {result.cw_centroid[1] * 1000:.4g} mm",
+        f"ccw centroid: x = {result.ccw_centroid[0] * 1000:.4g} mm, y = {result.ccw_centroid[1] * 1000:.4g} mm",
+        f"E_max,syst:   {result.e_max_syst * 1000:.4g} mm",
+    ]
+    if result.corrected is not None:
+        lines += [f"E_d:          {result.e_d:.6f} (right / left wheel diameter)",
+                  f"E_b:          {result.e_b:.6f} (true / nominal track)",
+                  "corrected:    " + ", ".join(f"{w.name} a = {w.a:.6g} m, dy = {w.dy:.6g} m"
+                                               for w in result.corrected.wheels if w.driven)]
+    else:
+        lines.append("E_d, E_b:     not a differential drive; only the centroids apply")
+    if write is not None:
+        lines.append(f"wrote:        {write}")
+    echo("\n".join(lines))

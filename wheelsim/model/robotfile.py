@@ -154,3 +154,17 @@ def _kind(value: Any) -> str:
 def _show(value: Any) -> str:
     text = repr(value)
     return text if len(text) <= 40 else text[:37] + "..."
+
+
+def robot_text(robot: Robot, comment: str = "") -> str:
+    """A robot file (YAML text) that loads back to ``robot``: every number written to round-trip,
+    one wheel per line, ``comment`` lines first (each prefixed with ``# ``)."""
+    import yaml
+
+    data = robot.model_dump(mode="json", exclude_none=True)
+    wheels = data.pop("wheels")
+    head = "".join(f"# {line}\n" for line in comment.splitlines())
+    body = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=1000)
+    rows = "".join("  - " + yaml.safe_dump(w, sort_keys=False, default_flow_style=True, width=1000).strip() + "\n"
+                   for w in wheels)
+    return head + body + "wheels:\n" + rows
