@@ -309,3 +309,70 @@ def umbmark(
     if write is not None:
         lines.append(f"wrote:        {write}")
     echo("\n".join(lines))
+
+
+@app.command()
+def calibrate(
+    robot: RobotArg,
+    log: Annotated[str, typer.Option("--log", metavar="FILE", show_default=False,
+                                     help="Log CSV with wheel columns (as for odometry) and ground-truth x,y,psi "
+                                          "(m, m, rad); a run CSV is one.")],
+    fit: Annotated[str, typer.Option("--fit", metavar="PARAMS", help="Parameters to fit: a, theta, dx, dy, phi "
+                                                                      "(every wheel) or PARAM.WHEEL, comma-separated.")] = "a",
+    ticks_per_rev: TicksOpt = None,
+    counter_bits: BitsOpt = None,
+    write: Annotated[str | None, typer.Option("--write", metavar="FILE", show_default=False,
+                                              help="Write the calibrated robot file.")] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Calibrate wheel parameters from a log with ground truth (mocap): nonlinear least squares
+    of the odometry's poses against the true ones; estimates with standard errors, residuals
+    before and after. Refuses parameters the log cannot tell apart.
+
+    Example: wheelsim calibrate robots/differential.yaml --log mocap.csv --fit a,dy --write calibrated.yaml
+    """
+    from ..model.robotfile import robot_text
+    from ..odometry.calibrate import calibrate as fit_log
+    from ..odometry.logfile import read_log
+
+    rob = load_robot(robot)
+    tpr = _ticks(ticks_per_rev)
+    _write_target(write, robot, log)
+    enc = read_log(log, rob, counter_bits, need_truth=True)
+    if enc.kind == "ticks" and tpr is None:
+        raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev")
+    result = _flags_fit(lambda: fit_log(rob, enc, fit, tpr))
+    if write is not None:
+        write_text(write, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
+                                     + ", ".join(f"{n} = {e!r} +- {s:.2g}" for n, e, s in
+                                                 zip(result.names, result.estimate, result.stderr))))
+    summary = {
+        "robot": rob.name, "fit": list(result.names),
+        "nominal": result.nominal.tolist(), "estimate": result.estimate.tolist(), "stderr": result.stderr.tolist(),
+        "start": result.start.tolist(),
+        "residual_before": {"position": result.rms_before[0], "heading": result.rms_before[1]},
+        "residual_after": {"position": result.rms_after[0], "heading": result.rms_after[1]},
+        "file": write,
+    }
+    if json_out:
+        echo_json(summary)
+        return
+    unit = {"a": "m", "dx": "m", "dy": "m", "theta": rob.angle_unit, "phi": rob.angle_unit}
+    lines = [f"robot:        {rob.name} ({len(enc.t)} log rows)", "parameter       file          estimate      +- stderr"]
+    for n, v0, v, s in zip(result.names, result.nominal, result.estimate, result.stderr):
+        lines.append(f"  {n:<13} {v0:<13.7g} {v:<13.7g} +- {s:.2g} {unit[n.split('.')[0]]}")
+    b, a = result.rms_before, result.rms_after
+    lines += [f"rms residual: before {b[0] * 1000:.4g} mm, {math.degrees(b[1]):.4g} deg; "
+              f"after {a[0] * 1000:.4g} mm, {math.degrees(a[1]):.4g} deg"]
+    if write is not None:
+        lines.append(f"wrote:        {write}")
+    echo("\n".join(lines))
+
+
+def _flags_fit(call: Callable[[], T]) -> T:
+    try:
+        return call()
+    except WheelsimError as exc:
+        if exc.source == "fit":
+            exc.source = "--fit"
+        raise
