@@ -14,6 +14,7 @@ times its step) is an SE(2) exponential, the ground displacement
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -21,9 +22,8 @@ from ..errors import KinematicsError
 from ..kinematics.jacobian import contact_rows, roller_rows
 from ..model.robot import Robot
 
-# sin(h)/h = sum_k (-1)^k h^(2k) / (2k+1)!, Horner in h^2, highest first; exact to the last
-# bit for |h| <= 0.25 (the next term is below 1e-20)
-_SINC = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
+SINC_TERMS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(12))
+"""Taylor coefficients of sin(h)/h in h^2: sum_k (-1)^k h^(2k) / (2k+1)!."""
 
 
 def forward_maps(robot: Robot, params: np.ndarray) -> np.ndarray:
@@ -46,42 +46,61 @@ def forward_maps(robot: Robot, params: np.ndarray) -> np.ndarray:
     return np.linalg.pinv(rows)[:, :, : rolling.shape[1]]
 
 
-def _sinc(h: np.ndarray) -> np.ndarray:
-    if h.size and float(np.max(np.abs(h))) <= 0.25:
-        z = h * h
-        out = np.full_like(h, _SINC[0])
-        for coeff in _SINC[1:]:
-            out *= z
-            out += coeff
+def sinc(h: np.ndarray) -> np.ndarray:
+    """sin(h) / h elementwise (1 at 0). Per-step angles are small, so the Taylor series is
+    cut after the first term below 1e-17 at max |h| (two or three terms for a typical step):
+    exact to the last bit at a fraction of the cost of sin and a division."""
+    top = float(np.max(np.abs(h))) if h.size else 0.0
+    if top > 0.5:
+        out = np.ones_like(h)
+        np.divide(np.sin(h), h, out=out, where=h != 0)
         return out
-    out = np.ones_like(h)
-    np.divide(np.sin(h), h, out=out, where=h != 0)
+    terms = next((k for k in range(1, len(SINC_TERMS)) if top ** (2 * k) * abs(SINC_TERMS[k]) < 1e-17),
+                 len(SINC_TERMS))
+    z = h * h
+    out = np.full_like(h, SINC_TERMS[terms - 1])
+    for coeff in reversed(SINC_TERMS[:terms - 1]):
+        out *= z
+        out += coeff
     return out
+
+
+def integrate_components(du: np.ndarray, dv: np.ndarray, dpsi: np.ndarray, x0: Any = 0.0, y0: Any = 0.0,
+                         psi0: Any = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """x, y, psi (B, N+1) from per-step body displacements du, dv (m) and dpsi (rad), each
+    (B, N) with contiguous rows; start x0, y0, psi0 scalars or (B, 1). Ground frame."""
+    m, n = dpsi.shape
+    psi = np.empty((m, n + 1))
+    psi[:, :1] = psi0
+    np.cumsum(dpsi, axis=1, out=psi[:, 1:])
+    psi[:, 1:] += psi[:, :1]
+    half = dpsi * 0.5
+    scale = sinc(half)
+    half += psi[:, :-1]  # the heading at mid-step
+    c = np.cos(half)
+    s = np.sin(half, out=half)
+    u = du * scale
+    v = np.multiply(dv, scale, out=scale)
+    x = np.empty((m, n + 1))
+    y = np.empty((m, n + 1))
+    x[:, :1], y[:, :1] = x0, y0
+    xs, ys = x[:, 1:], y[:, 1:]
+    np.multiply(u, c, out=xs)
+    xs -= v * s
+    np.multiply(u, s, out=ys)
+    np.multiply(v, c, out=v)
+    ys += v
+    np.cumsum(xs, axis=1, out=xs)
+    np.cumsum(ys, axis=1, out=ys)
+    xs += x[:, :1]
+    ys += y[:, :1]
+    return x, y, psi
 
 
 def integrate_steps(d: np.ndarray, initial: np.ndarray) -> np.ndarray:
     """Poses (B, N+1, 3) from per-step body displacements d (B, N, 3) = (du m, dv m, dpsi rad),
-    starting at ``initial`` (3,) or (B, 3) (x m, y m, psi rad), ground frame."""
-    m, n, _ = d.shape
-    out = np.empty((m, n + 1, 3))
-    out[:, 0] = initial
-    psi = out[:, 1:, 2]
-    np.cumsum(d[..., 2], axis=1, out=psi)
-    psi += out[:, :1, 2]
-    half = 0.5 * d[..., 2]
-    scale = _sinc(half)
-    half += out[:, :-1, 2]  # heading at mid-step
-    c, s = np.cos(half), np.sin(half)
-    u = d[..., 0] * scale
-    v = d[..., 1] * scale
-    x = out[:, 1:, 0]
-    np.multiply(u, c, out=x)
-    x -= v * s
-    np.cumsum(x, axis=1, out=x)
-    x += out[:, :1, 0]
-    y = out[:, 1:, 1]
-    np.multiply(u, s, out=y)
-    y += v * c
-    np.cumsum(y, axis=1, out=y)
-    y += out[:, :1, 1]
-    return out
+    starting at ``initial`` (3,) (x m, y m, psi rad), ground frame."""
+    eta0 = np.asarray(initial, float)
+    x, y, psi = integrate_components(np.ascontiguousarray(d[..., 0]), np.ascontiguousarray(d[..., 1]),
+                                     np.ascontiguousarray(d[..., 2]), eta0[0], eta0[1], eta0[2])
+    return np.stack([x, y, psi], axis=-1)

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.robot import Robot
-from .batchmotion import forward_maps, integrate_steps
+from .batchmotion import forward_maps, integrate_components
 from .errorfile import Tolerances
 from .perturb import ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
 
@@ -94,41 +94,74 @@ class Moments:
         return self.error_m2 / max(self.count - 1, 1)
 
 
-def _moments(error: np.ndarray, odometry: np.ndarray, truth_end: np.ndarray) -> Moments:
-    mean = error.mean(axis=0)
-    dev = error - mean
+Poses = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""x, y, psi, each (m, N+1) (or (1, N+1) when every run's is the same): m, m, rad."""
+
+
+def _moments(truth: Poses, odometry: Poses) -> Moments:
+    m = len(truth[0])
+    error = [np.subtract(o, t) for o, t in zip(odometry, truth)]
+    mean = np.stack([e.mean(axis=0) for e in error], axis=1)
+    for j, e in enumerate(error):
+        e -= mean[:, j]
     m2 = np.empty(mean.shape + (3,))
     for i in range(3):
         for j in range(i, 3):
-            m2[:, i, j] = m2[:, j, i] = np.einsum("rk,rk->k", dev[..., i], dev[..., j])
-    return Moments(len(error), mean, m2, odometry.mean(axis=0), truth_end, odometry[:, -1].copy())
+            m2[:, i, j] = m2[:, j, i] = np.einsum("rk,rk->k", error[i], error[j])
+    odo_mean = np.stack([np.broadcast_to(o, (m, o.shape[1])).mean(axis=0) for o in odometry], axis=1)
+    ends = [np.stack([np.broadcast_to(c, (m, c.shape[1]))[:, -1] for c in poses], axis=1) for poses in (truth, odometry)]
+    return Moments(m, mean, m2, odo_mean, ends[0], ends[1])
 
 
 def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, enc_rng: np.random.Generator
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """True and odometry poses (m, N+1, 3) of robots with parameters ``params`` (m, 5, n),
-    driving ``study``'s wheel angles with noise from the two generators (drawn in run order)."""
+               ) -> tuple[Poses, Poses]:
+    """True and odometry poses of robots with parameters ``params`` (m, 5, n) driving
+    ``study``'s wheel angles, with noise from the two generators (drawn in run order:
+    slip (m, n, N), encoders (m, n, N+1))."""
     robot, tol, dphi = study.robot, study.tol, study.dphi
-    m = len(params)
+    m, (steps, n) = len(params), dphi.shape
     W_true = forward_maps(robot, params)                 # (m, 3, n)
     W_nom = forward_maps(robot, nominal(robot)[None])[0]
-    rolled = np.broadcast_to(dphi, (m,) + dphi.shape).copy()
+    x0, y0, psi0 = (float(c) for c in study.initial)
+    rolled = np.zeros((m, n, steps))
     if tol.k > 0:
         # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
-        a = params[:, 0][:, robot.arrays().driven][:, None, :]
-        noise = slip_rng.standard_normal(rolled.shape)
-        noise *= np.sqrt(tol.k * np.abs(dphi) / a)
-        rolled += noise
-    truth = integrate_steps(np.matmul(rolled, W_true.transpose(0, 2, 1)), study.initial)
-    if tol.ticks_per_rev is None:  # exact readings: every run's odometry is the nominal one
-        odometry = np.broadcast_to(integrate_steps((dphi @ W_nom.T)[None], study.initial), truth.shape)
-        return truth, odometry
-    angle = np.vstack([np.zeros((1, dphi.shape[1])), np.cumsum(dphi, axis=0)])  # true wheel angles (N+1, n)
-    ticks = enc_rng.standard_normal((m,) + angle.shape)
+        slip_rng.standard_normal(out=rolled)
+        a = params[:, 0][:, robot.arrays().driven]       # (m, n)
+        rolled *= np.sqrt(tol.k * np.abs(dphi.T))[None] / np.sqrt(a)[:, :, None]
+    rolled += dphi.T[None]
+    truth = integrate_components(*_body(W_true, rolled), x0, y0, psi0)
+    if tol.ticks_per_rev is None or tol.noise == 0:
+        # readings without noise are the same for every run: one odometry serves them all
+        read = dphi.T[None] if tol.ticks_per_rev is None else _quantised(dphi, tol.tick)[None]
+        return truth, integrate_components(*_body(W_nom[None], read), x0, y0, psi0)
+    angle = np.vstack([np.zeros((1, n)), np.cumsum(dphi, axis=0)]).T / tol.tick   # (n, N+1) in ticks
+    ticks = enc_rng.standard_normal((m, n, steps + 1))
     ticks *= tol.noise
-    ticks += angle / tol.tick
+    ticks += angle[None]
     np.floor(ticks, out=ticks)
-    return truth, integrate_steps(np.diff(ticks, axis=1) @ (W_nom.T * tol.tick), study.initial)
+    read = np.diff(ticks, axis=2)
+    read *= tol.tick
+    return truth, integrate_components(*_body(W_nom[None], read), x0, y0, psi0)
+
+
+def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
+    """(n, N) increments of noise-free readings floor(angle / tick) tick."""
+    angle = np.vstack([np.zeros((1, dphi.shape[1])), np.cumsum(dphi, axis=0)]).T
+    return np.diff(np.floor(angle / tick), axis=1) * tick
+
+
+def _body(W: np.ndarray, rolled: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """du, dv, dpsi (m, N) = W (m, 3, n) applied to wheel angles rolled (m, n, N)."""
+    out = []
+    for row in range(3):
+        acc = np.zeros(rolled.shape[::2])
+        for i in range(rolled.shape[1]):
+            w = W[:, row, i]
+            if np.any(w):  # a differential drive's v row is zero: skip it
+                acc += w[:, None] * rolled[:, i]
+        out.append(acc)
+    return out[0], out[1], out[2]
 
 
 def run_block(study: Study, block: int, size: int) -> Moments:
@@ -139,8 +172,7 @@ def run_block(study: Study, block: int, size: int) -> Moments:
     sub = max(1, SUB_ELEMENTS // max(study.steps, 1))
     result: Moments | None = None
     for r0 in range(0, size, sub):
-        truth, odometry = drive_runs(study, params[r0:r0 + sub], slip_rng, enc_rng)
-        part = _moments(odometry - truth, odometry, truth[:, -1].copy())
+        part = _moments(*drive_runs(study, params[r0:r0 + sub], slip_rng, enc_rng))
         result = part if result is None else result.merge(part)
     assert result is not None
     return result

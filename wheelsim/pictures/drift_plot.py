@@ -46,13 +46,14 @@ def write_drift_png(path: str | os.PathLike[str], robot_name: str, t: np.ndarray
         covariances. truth_end: (B, 3) true end poses. Ground frame, m and rad.
     """
     fig = new_figure(size)
-    axes = [fig.add_axes(box) for box in ((0.05, 0.12, 0.27, 0.78), (0.38, 0.12, 0.27, 0.78), (0.72, 0.12, 0.26, 0.78))]
+    axes = [fig.add_axes(box) for box in ((0.05, 0.12, 0.27, 0.78), (0.38, 0.12, 0.27, 0.78), (0.70, 0.12, 0.245, 0.78))]
     truth_mean = odometry - error_mean
     n = len(t) - 1
     marks = sorted({int(round(i * n / MARKS)) for i in range(1, MARKS + 1)})
     # (1) path and magnified ellipses
     ax = axes[0]
     ax.plot(odometry[:, 0], odometry[:, 1], color=rgb(PATH), lw=1.5, label="odometry (mean)")
+    ax.plot(truth_mean[:, 0], truth_mean[:, 1], "--", color="grey", lw=1.0, label="truth (mean)")
     span = float(np.ptp(odometry[:, :2], axis=0).max()) or 1.0
     biggest = max(float(np.sqrt(CHI2_95 * np.linalg.eigvalsh(c[:2, :2]).max())) for c in (cov[-1], predicted[-1]))
     scale = 1.0
