@@ -30,11 +30,12 @@ lint: $(READY)
 golden: $(READY)
 	$(BIN)/python -m tests.golden_cases
 
-## make bench: speed of integration, pictures and start-up on this machine
+## make bench: speed of integration, pictures, start-up and drift studies on this machine
 bench: $(READY)
 	$(BIN)/python bench/bench_startup.py
 	$(BIN)/python bench/bench_integrate.py
 	$(BIN)/python bench/bench_pictures.py
+	$(BIN)/python bench/bench_odometry.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -183,3 +183,11 @@ def test_perturb_draws_the_file_plus_bias_plus_spread() -> None:
     assert np.array_equal(again.dx, batch.dx[:1500])
     assert not np.array_equal(wheelsim.perturb(robot, errors, runs=1500, seed=6).dx, again.dx)
     assert batch[3].wheels[i].a == batch.a[3, i]
+
+
+@pytest.mark.parametrize("errors,robot", [("differential_radius.yaml", "differential.yaml"),
+                                          ("mecanum_x.yaml", "mecanum_x.yaml")])
+def test_shipped_error_files_fit_their_robots(errors: str, robot: str) -> None:
+    model = load_errors(ROBOTS.parent / "errors" / errors)
+    tol = model.resolve(load_robot(ROBOTS / robot))
+    assert tol.bias.any() or tol.sigma.any()

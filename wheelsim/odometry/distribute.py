@@ -61,7 +61,7 @@ def run_study(study: Study, runs: int, workers: int | None = None, scheduler: st
         with client:
             return _on(client, study, blocks, max(1, len(client.scheduler_info().get("workers", {}))))
     with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                  dashboard_address=None, silence_logs=40) as cluster, \
+                                  dashboard_address=":0", silence_logs=40) as cluster, \
             distributed.Client(cluster) as client:
         return _on(client, study, blocks, int(workers or 1))
 

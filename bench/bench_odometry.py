@@ -1,0 +1,117 @@
+"""Drift benchmark: Monte Carlo of odometry error on the batch axis, one core and on Dask.
+
+    .venv/bin/python bench/bench_odometry.py [--runs 10000] [--steps 1000] [--dask-runs 100000] [--no-dask]
+
+The seed's differential drive, wheel speeds (1, 1.2) rad/s at dt = 0.01 s, with noise on
+every step: slip (k = 1e-4 m), encoders of 4096 ticks with 0.5 tick noise, and spreads of
+the radii and wheel positions. It times, best of ``--repeat``, in this one process:
+
+- ``drift``: the whole study (perturbed robots, slip and encoder draws, truth and odometry
+  integrated, moments accumulated) for ``--runs`` x ``--steps``, single-threaded;
+- ``batch simulation``: the true robots' noise-free motion alone (forward maps and exact
+  integration of the same runs, block by block), the floor a study cannot go below;
+- ``simulate(batch)``: ``wheelsim.simulate`` of a RobotBatch of the same size, when the core's
+  batched simulate exists (block by block, 1000 robots at a time);
+- ``--workers 2``: ``--dask-runs`` runs on a 2-process LocalCluster (cluster start included)
+  against the same runs in this process.
+"""
+
+from __future__ import annotations
+
+import os
+
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")  # one core: no BLAS threads behind numpy's back
+
+import argparse  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+sys.path.insert(0, ROOT)
+
+from wheelsim.model.robotfile import load_robot  # noqa: E402
+from wheelsim.odometry.batchmotion import forward_maps, integrate_steps  # noqa: E402
+from wheelsim.odometry.distribute import run_study  # noqa: E402
+from wheelsim.odometry.drift import Study, blocks_of  # noqa: E402
+from wheelsim.odometry.errorfile import parse_errors  # noqa: E402
+from wheelsim.odometry.perturb import draw_block  # noqa: E402
+
+ERRORS = """seed: 1
+wheels:
+  all: {a: 0.0003, dy: 0.002}
+encoders: {ticks_per_rev: 4096, noise: 0.5}
+slip: {k: 1.0e-4}
+"""
+
+
+def best(fn: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", type=int, default=10_000)
+    ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--dask-runs", type=int, default=100_000)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--no-dask", action="store_true")
+    args = ap.parse_args()
+    robot = load_robot(os.path.join(ROOT, "robots", "differential.yaml"))
+    tol = parse_errors(ERRORS).resolve(robot)
+    dt = 0.01
+    dphi = np.tile([1.0 * dt, 1.2 * dt], (args.steps, 1))
+    study = Study(robot, tol, 1, dphi, dt)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"numpy {np.__version__}")
+    print(f"drift of robots/differential.yaml: {args.runs:,} runs x {args.steps:,} steps, slip + encoder noise "
+          "every step, one core")
+
+    def batch_alone() -> None:
+        for b, size in blocks_of(args.runs):
+            params = draw_block(robot, tol, 1, b, size)
+            integrate_steps(np.matmul(np.broadcast_to(dphi, (size,) + dphi.shape), forward_maps(robot, params)
+                                      .transpose(0, 2, 1)), study.initial)
+
+    t_drift = best(lambda: run_study(study, args.runs), args.repeat)
+    t_batch = best(batch_alone, args.repeat)
+    steps = args.runs * args.steps
+    print(f"  drift                {t_drift:7.2f} s   {steps / t_drift / 1e6:6.2f} M run-steps/s")
+    print(f"  batch simulation     {t_batch:7.2f} s   {steps / t_batch / 1e6:6.2f} M run-steps/s   "
+          f"drift / batch = {t_drift / t_batch:.2f}")
+    try:
+        from wheelsim.model.batch import RobotBatch
+        from wheelsim.simulation.simulator import simulate
+
+        def core_batch() -> None:
+            for b, size in blocks_of(args.runs):
+                params = draw_block(robot, tol, 1, b, size)
+                batch = RobotBatch.of(robot, size=size, a=params[:, 0], theta=params[:, 1], dx=params[:, 2],
+                                      dy=params[:, 3], phi=params[:, 4])
+                simulate(batch, omega=dphi / dt, dt=dt)  # type: ignore[arg-type]
+
+        t_core = best(core_batch, args.repeat)
+        print(f"  simulate(batch)      {t_core:7.2f} s   {steps / t_core / 1e6:6.2f} M run-steps/s   "
+              f"drift / simulate(batch) = {t_drift / t_core:.2f}")
+    except Exception as exc:  # the core's batched simulate may not exist yet: say so, measure the rest
+        print(f"  simulate(batch)      not measured ({type(exc).__name__}: {str(exc)[:80]})")
+    if args.no_dask:
+        return
+    print(f"--workers 2 against one process, {args.dask_runs:,} runs x {args.steps:,} steps:")
+    t_one = best(lambda: run_study(study, args.dask_runs), 1)
+    t_two = best(lambda: run_study(study, args.dask_runs, workers=2), 1)
+    print(f"  one process          {t_one:7.2f} s")
+    print(f"  --workers 2          {t_two:7.2f} s   (LocalCluster start included)   speed-up {t_one / t_two:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
