@@ -100,6 +100,7 @@ def odometry(
     error = None if enc.truth is None else traj.pose[-1] - enc.truth[-1]
     if error is not None:
         result["final_error"] = [float(x) for x in error]
+        result["units"] = {**result["units"], "final_error": ["m", "m", "rad"]}  # type: ignore[dict-item]
     if json_out:
         echo_json(result)
         return
@@ -183,6 +184,9 @@ def drift(
                                   dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler))
     summary = result.summary()
     summary["files"] = paths
+    summary["units"] = {"final_time": "s", "final_error_mean": ["m", "m", "rad"], "final_odometry_mean": ["m", "m", "rad"],
+                        "final_error_cov": "m^2, m rad, rad^2 (x, y, psi)", "predicted_cov": "m^2, m rad, rad^2 (x, y, psi)",
+                        "ellipse_95": "axes m, angle rad", "predicted_ellipse_95": "axes m, angle rad"}
     write_table(paths["csv"], *result.table())
     if "png" in paths:
         from ..pictures.drift_plot import write_drift_png

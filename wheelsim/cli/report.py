@@ -18,6 +18,8 @@ from ..kinematics.steering import mobility
 from ..model.robot import Robot
 
 MATRIX_FORMATS = ("text", "json", "csv", "c")
+TWIST_UNITS = ("m/s", "m/s", "rad/s")
+POSE_UNITS = ("m", "m", "rad")
 
 
 def _num(x: float) -> str:
@@ -235,10 +237,11 @@ def info_text(robot: Robot, kin: Kinematics, an: Analysis) -> str:
 def inverse_dict(kin: Kinematics, twist: np.ndarray, omega: np.ndarray,
                  steer: dict[str, float] | None = None, scale: float = 1.0,
                  limited_by: list[str] | None = None, asked: np.ndarray | None = None) -> dict[str, Any]:
-    """The ``inverse --json`` document; ``steer`` maps steered wheels to angles in the file's unit.
+    """The ``inverse --json`` document; ``steer`` maps steered wheels to angles in radians.
 
     ``twist`` is the twist the wheel speeds make: ``asked`` scaled by ``scale`` (1.0 within
-    the limits), ``limited_by`` the wheels at their max_speed.
+    the limits), ``limited_by`` the wheels at their max_speed. Machine output is in one unit
+    system whatever the robot file's angle_unit: angles in radians, named in ``units``.
     """
     out: dict[str, Any] = {"robot": kin.robot, "wheels": list(kin.wheels), "twist": twist.tolist(),
                            "omega": omega.tolist()}
@@ -247,6 +250,8 @@ def inverse_dict(kin: Kinematics, twist: np.ndarray, omega: np.ndarray,
     out["scale"] = float(scale)
     out["limited_by"] = list(limited_by or [])
     out["asked"] = (twist if asked is None else asked).tolist()
+    out["units"] = {"twist": list(TWIST_UNITS), "omega": "rad/s", "asked": list(TWIST_UNITS),
+                    **({"steer": "rad"} if steer else {})}
     return out
 
 

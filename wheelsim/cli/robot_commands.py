@@ -108,10 +108,11 @@ def inverse(
             hint=f"the largest twist in this direction is ({', '.join(f'{x:.6g}' for x in zeta * s)}); "
                  "without --strict it is scaled to that")
     limited = [n for n, x in zip(kin.wheels, limiting) if x]
-    steer = {n: float(np.degrees(x) if rob.angle_unit == "deg" else x) for n, x in zip(names, angles)}
-    if json_out:
-        echo_json(report.inverse_dict(kin, zeta * s, scaled, steer, s, limited, zeta))
+    if json_out:  # machine output: radians, whatever the file's unit
+        echo_json(report.inverse_dict(kin, zeta * s, scaled, {n: float(x) for n, x in zip(names, angles)}, s,
+                                      limited, zeta))
     else:
+        steer = {n: float(np.degrees(x) if rob.angle_unit == "deg" else x) for n, x in zip(names, angles)}
         echo(report.inverse_text(kin, zeta * s, scaled, steer, rob.angle_unit))
         if s < 1.0:
             echo(report.desaturation_text(lim, s, limiting) + f"; asked for u = {zeta[0]:g} m/s, v = {zeta[1]:g} m/s, "

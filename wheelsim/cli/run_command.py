@@ -197,6 +197,7 @@ def summary_dict(traj: Trajectory, files: dict[str, str | None]) -> dict[str, ob
         "dt": traj.duration / traj.steps,
         "integrator": traj.integrator,
         "wheels": list(traj.wheels),
+        "units": {"final_time": "s", "final_pose": ["m", "m", "rad"], "distance": "m", "max_slip": "rad/s", "dt": "s"},
     }
 
 
