@@ -158,6 +158,9 @@ def summary(res: Any, source: str, length: float, files: dict[str, str | None]) 
         "dt": traj.duration / traj.steps,
         "wheels": list(traj.wheels),
         "files": files,
+        "units": {"path_length": "m", "lookahead": "m", "speed": "m/s", "time": "s", "max_cross_track": "m",
+                  "rms_cross_track": "m", "min_turning_radius": "m", "final_time": "s", "final_pose": ["m", "m", "rad"],
+                  "distance": "m", "max_slip": "rad/s", "dt": "s"},
     }
 
 

@@ -162,6 +162,7 @@ def info_dict(robot: Robot, kin: Kinematics, an: Analysis) -> dict[str, Any]:
                      "maneuverability": mob.maneuverability, "class": mob.label},
         "skid_model": None if robot.skid is None else robot.skid.model_dump(),
         "warnings": warnings(kin, an),
+        "units": {"characteristic_length": "m", "directions": "twists (u m/s, v m/s, r rad/s), unit length"},
     }
 
 
@@ -281,11 +282,13 @@ def limits_dict(ext: Extent, radius: tuple[float, float] | None) -> dict[str, An
         "box": {axis: _pair(*ext.box[axis]) for axis in AXES},
         "fastest": None if ext.fastest is None else
         {"u": ext.fastest[0], "v": ext.fastest[1], "speed": ext.fastest_speed,
-         "heading_deg": math.degrees(math.atan2(ext.fastest[1], ext.fastest[0]))},
+         "heading": math.atan2(ext.fastest[1], ext.fastest[0])},
+        "units": {"limits": ["m/s", "m/s", "rad/s"], "box": ["m/s", "m/s", "rad/s"], "fastest": "m/s, heading rad"},
     }
     if radius is not None:
         out["min_turning_radius"] = {"left": radius[0] if math.isfinite(radius[0]) else None,
                                      "right": radius[1] if math.isfinite(radius[1]) else None}
+        out["units"]["min_turning_radius"] = "m"
     return out
 
 

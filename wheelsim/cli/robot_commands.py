@@ -154,7 +154,8 @@ def info(
     if json_out:
         doc = report.info_dict(rob, kin, an)
         if ext is not None:
-            doc.update(report.limits_dict(ext, radius))
+            limits = report.limits_dict(ext, radius)
+            doc.update({**limits, "units": {**doc["units"], **limits["units"]}})
         echo_json(doc)
     else:
         text = report.info_text(rob, kin, an)
