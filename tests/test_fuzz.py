@@ -156,7 +156,8 @@ def test_random_yaml_text(text: str) -> None:
 @fast(30)
 @given(st.one_of(yaml_texts, anything.map(lambda d: yaml.safe_dump(d))), csv_texts)
 def test_random_schedules(yaml_text: str, csv_text: str) -> None:
-    schedule = pytest.importorskip("wheelsim.simulation.schedule")
+    from wheelsim.simulation import schedule_files as schedule
+
     for parse, text in ((schedule.parse_yaml_schedule, yaml_text), (schedule.parse_csv_schedule, csv_text)):
         try:
             parse(text, "fuzz-schedule")

@@ -7,10 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from wheelsim.errors import KinematicsError, ScheduleError
+from wheelsim.errors import KinematicsError, OptionError, ScheduleError
 from wheelsim.kinematics.jacobian import Kinematics
-from wheelsim.simulation.schedule import (constant_omega, constant_twist, load_schedule, parse_csv_schedule,
-                               parse_yaml_schedule, resolve)
+from wheelsim.simulation.inputs import Twists, WheelSpeeds
+from wheelsim.simulation.plan import make_plan, resolve
+from wheelsim.simulation.schedule_files import load_schedule, parse_csv_schedule, parse_yaml_schedule
 from wheelsim.simulation.simulator import simulate
 
 # Seed mecanum (conftest): u = a/4 (w1 + w2 + w3 + w4), v = a/4 (w1 - w2 + w3 - w4) with a = 0.3.
@@ -215,13 +216,16 @@ def test_load_schedule_files(tmp_path, dkin):
 
 
 def test_constant_inputs(mkin, dkin):
-    inputs = constant_omega(mkin, [1.5, -1.5, 1.5, -1.5])
-    assert inputs.mode == "constant" and np.allclose(inputs.twist, [0, 0.45, 0], atol=1e-15)
-    assert np.allclose(constant_twist(dkin, [0.3, 0, 1.0]).omega, [(0.3 - 0.2) / 0.3, (0.3 + 0.2) / 0.3])
-    with pytest.raises(ScheduleError, match="expected 4 values"):
-        constant_omega(mkin, [1, 2])
-    with pytest.raises(KinematicsError, match="lateral v"):
-        constant_twist(dkin, [0, 1, 0])
+    plan, _ = make_plan(WheelSpeeds([1.5, -1.5, 1.5, -1.5]), mkin, 0.1, 10)
+    assert plan.mode == "constant" and np.allclose(plan.twist, [0, 0.45, 0], atol=1e-15)
+    plan, _ = make_plan(Twists([0.3, 0, 1.0]), dkin, 0.1, 10)
+    assert np.allclose(plan.omega, [(0.3 - 0.2) / 0.3, (0.3 + 0.2) / 0.3])
+    with pytest.raises(OptionError, match="expected 4 wheel speeds") as info:
+        make_plan(WheelSpeeds([1, 2]), mkin, 0.1, 10)
+    assert info.value.source == "omega"
+    with pytest.raises(KinematicsError, match="lateral v") as kinfo:
+        make_plan(Twists([0, 1, 0]), dkin, 0.1, 10)
+    assert kinfo.value.source == "twist"
 
 
 # --------------------------------------------------------------------------------------

@@ -121,7 +121,7 @@ def test_bad_values_are_refused(mecanum):
         simulate(mecanum, omega=[1, 1, 1, 1], dt=0.3)
     with pytest.raises(OptionError):
         simulate(mecanum, omega=[1, 1, 1, 1], integrator="verlet")
-    with pytest.raises(ScheduleError, match="expected 4 values"):
+    with pytest.raises(OptionError, match="expected 4 wheel speeds"):
         simulate(mecanum, omega=[1, 1])
     with pytest.raises(OptionError, match="initial"):
         simulate(mecanum, omega=[1, 1, 1, 1], initial=(0, 0))

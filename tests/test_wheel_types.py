@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from wheelsim import Kinematics, KinematicsError, load_robot, parse_robot
-from wheelsim.kinematics.steering import mobility, steered_kinematics, steering_angles
+from wheelsim.kinematics.mobility import mobility
+from wheelsim.kinematics.steering import steered_kinematics, steering_angles
 from tests.cli_helpers import ROBOTS
 
 
@@ -146,7 +147,7 @@ def test_validation_knows_each_types_fields() -> None:
 
 def test_castor_swivel_matches_a_fine_reference() -> None:
     """The prefix-product Moebius flow against RK4 at 50 substeps per step, written out here."""
-    from wheelsim.kinematics.steering import castor_swivel
+    from wheelsim.kinematics.castor import castor_swivel
     w = load_robot(ROBOTS / "differential_castor.yaml").arrays()
     n, dt = 300, 0.02
     t = np.arange(n) * dt
@@ -169,7 +170,7 @@ def test_castor_swivel_matches_a_fine_reference() -> None:
 
 def test_castor_settles_behind_its_axis_when_driving_straight() -> None:
     """Driving forward, a castor turned sideways swings round to trail: sigma -> 0."""
-    from wheelsim.kinematics.steering import castor_swivel
+    from wheelsim.kinematics.castor import castor_swivel
     w = load_robot(ROBOTS / "differential_castor.yaml").arrays()
     sigma = castor_swivel(w, np.tile([0.5, 0, 0], (400, 1)), 0.01, np.array([1.5]))
     assert abs(sigma[-1, 0]) < 1e-6 and abs(sigma[0, 0] - 1.5) < 1e-15

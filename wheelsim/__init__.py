@@ -20,7 +20,8 @@ from .errors import (
     WheelsimError,
 )
 from .kinematics.jacobian import Analysis, Kinematics, analyze
-from .model.robot import Robot, Wheel
+from .model.batch import RobotBatch
+from .model.robot import Robot, Wheel, WheelKind
 from .model.robotfile import load_robot, parse_robot
 from .output.csvfile import read_csv, write_csv
 from .simulation.trajectory import Trajectory
@@ -29,6 +30,7 @@ __all__ = [
     "Analysis", "Kinematics", "KinematicsError", "OptionError", "OutputError", "Robot", "RobotFileError",
     "ScheduleError", "Trajectory", "TrajectoryFileError", "Wheel", "WheelsimError", "analyze", "load_robot", "parse_robot",
     "read_csv", "simulate", "write_csv", "perturb", "ErrorFileError", "LogFileError",
+    "RobotBatch", "WheelKind", "WheelSpeeds", "Twists",
 ]
 __version__ = "0.1.0"
 
@@ -44,4 +46,8 @@ def __getattr__(name: str) -> object:
         from .odometry.perturb import perturb
 
         return perturb
+    if name in ("WheelSpeeds", "Twists"):
+        from .simulation import inputs
+
+        return getattr(inputs, name)
     raise AttributeError(f"module 'wheelsim' has no attribute {name!r}")

@@ -13,6 +13,7 @@ import sys
 import typer
 
 from ..errors import WheelsimError
+from .common import in_cli_words
 
 app = typer.Typer(
     name="wheelsim",
@@ -52,5 +53,5 @@ def main(argv: list[str] | None = None) -> None:
     try:
         app(args=argv, prog_name="wheelsim")
     except WheelsimError as exc:
-        print(f"wheelsim: error: {exc}", file=sys.stderr)
+        print(f"wheelsim: error: {in_cli_words(exc)}", file=sys.stderr)
         sys.exit(1)

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 from typing import Any
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, WheelsimError
 
 
 def parse_floats(text: str, option: str, count: int | None = None, what: str = "values") -> np.ndarray:
@@ -60,3 +61,24 @@ def _plain(x: Any) -> Any:
     if isinstance(x, np.bool_):
         return bool(x)
     return x
+
+
+FLAGS = {
+    "omega": "--omega", "twist": "--twist", "schedule": "--schedule", "steer": "--steer",
+    "duration": "--duration", "dt": "--dt", "initial": "--initial", "integrator": "--integrator",
+    "method": "--integrator", "interp": "--interp", "fps": "--fps", "max_frames": "--max-frames",
+}
+"""The library's parameter names and the command-line flags that set them."""
+_ASSIGNMENT = re.compile(r"\b(" + "|".join(FLAGS) + r")=(\S+?)(?=[\s,;)]|$)")
+
+
+def in_cli_words(exc: WheelsimError) -> WheelsimError:
+    """The error as the command line says it: ``dt`` becomes ``--dt``, ``dt=0.05`` ``--dt 0.05``.
+
+    The library names its own parameters; only here, where flags exist, are they translated.
+    """
+    if exc.source in FLAGS:
+        exc.source = FLAGS[exc.source]
+    if exc.hint:
+        exc.hint = _ASSIGNMENT.sub(lambda m: f"{FLAGS[m.group(1)]} {m.group(2)}", exc.hint)
+    return exc

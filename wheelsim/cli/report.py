@@ -14,7 +14,7 @@ import numpy as np
 
 from ..kinematics.jacobian import AXES, Analysis, Kinematics, describe
 from ..kinematics.limits import Extent, Limits
-from ..kinematics.steering import mobility
+from ..kinematics.mobility import mobility
 from ..model.robot import Robot
 
 MATRIX_FORMATS = ("text", "json", "csv", "c")

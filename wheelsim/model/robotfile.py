@@ -23,6 +23,8 @@ _FIELDS: dict[str, set[str]] = {
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
     """Read and validate a robot file. Raises :class:`RobotFileError` naming file, field, line."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise RobotFileError(f"expected the path of a robot file, got {type(path).__name__} {path!r:.40}", source="path")
     source = os.fspath(path)
     return parse_robot(read_text(source, RobotFileError, "robot file"), source)
 

@@ -12,7 +12,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from ..errors import TrajectoryFileError
+from ..errors import OutputError, TrajectoryFileError
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
@@ -35,6 +35,9 @@ def write_csv(traj: Trajectory, path: str | os.PathLike[str],
     which :func:`read_csv` accepts and ignores).
     """
     target = os.fspath(path)
+    if traj.batch_size is not None:
+        raise OutputError(f"a CSV holds one robot's run, and this is a batch of {traj.batch_size}",
+                          source=target, hint="write one member: write_csv(traj.member(i), path)")
     extra = extra or {}
     with atomic_file(target, "w", encoding="ascii", newline="\n") as f:
         f.write(",".join(traj.columns() + list(extra)) + "\n")

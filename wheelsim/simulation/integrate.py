@@ -2,19 +2,19 @@
 
 Frames and units: a twist zeta = (u, v, r) is in the body frame B (u forward, v left, m/s;
 r yaw rate, rad/s); a pose eta = (x, y, psi) is in the ground frame I (m, m, rad, psi
-unwrapped). Shapes: twists (N, 3) or (N+1, 3), poses (N+1, 3), row k at t_k = k dt.
-No I/O, no printing; the only errors are :class:`~wheelsim.errors.OptionError`.
+unwrapped). Shapes: twists (N, 3) or (N+1, 3), poses (N+1, 3), row k at t_k = k dt; with a leading
+batch axis (B, N, 3) -> (B, N+1, 3) for B robots at once (one code path: a single run is a
+batch of one).
+No I/O, no printing; the only errors are :class:`~wheelsim.errors.OptionError`, naming the
+API's parameters (``dt``, ``twists``, ``initial``, ``method``).
 
 The integrators (DESIGN.md section 4):
 
 ``exact``
     Wheel speeds, hence the twist, are held over each step (zero-order hold), so each step
-    is an SE(2) exponential: the robot moves on a circular arc (a line when r = 0). Written
-    with the heading at mid-step, psi_m = psi_k + r dt / 2, the step's ground displacement
-    is ``dt * sinc(r dt / 2) * R(psi_m) (u, v)`` with ``sinc(h) = sin(h) / h``. This is the
-    DESIGN's ``(sin th / th, (1 - cos th) / th)`` form rotated by half a step; it needs no
-    cancelling ``1 - cos`` and no series near r dt = 0 beyond sinc's own (used only to be
-    fast: a Taylor polynomial where |h| is small, exact to the last bit there).
+    is an SE(2) exponential (:mod:`wheelsim.simulation.se2`): the robot moves on a circular
+    arc (a line when r = 0), its ground displacement ``dt * sinc(r dt / 2) * R(psi_m) (u, v)``
+    with psi_m the heading at mid-step.
 ``euler``
     ``eta_{k+1} = eta_k + dt J(psi_k) zeta_k``, the seed's MATLAB loop, computed in the
     same floating-point order so it reproduces a literal transcription of the loop.
@@ -34,7 +34,7 @@ accumulates nothing.
 
 Speed and memory: the per-step work is three sines/cosines (``exact``) or eight (``rk4``)
 plus a few multiply-adds, done block by block in preallocated buffers, so temporaries are
-O(CHUNK) whatever N is and the only O(N) allocation is the (N+1, 3) result. Sines and
+O(CHUNK) whatever N and B are and the only O(N) allocation is the (N+1, 3) result. Sines and
 cosines are taken of block-relative angles (small, so numpy skips its slow argument
 reduction) and the block's start heading is rotated in by the angle-addition formulas.
 Headings within a block are summed with a vectorised compensated (TwoSum) cumulative sum.
@@ -48,6 +48,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import OptionError
+from .se2 import sinc
 from .timegrid import MAX_STEPS
 
 Method = Literal["exact", "euler", "rk4"]
@@ -55,11 +56,10 @@ METHODS: tuple[str, ...] = ("exact", "euler", "rk4")
 Interp = Literal["hold", "linear"]
 
 CHUNK = 1 << 15
-"""Steps per block: large enough to hide numpy's per-call cost, small enough for cache."""
-_SINC_POLY_LIMIT = 0.25
-"""|h| up to which sinc(h) is the Taylor polynomial below (next term < 1e-20)."""
-# sin(h)/h = sum_k (-1)^k h^(2k) / (2k+1)!, in Horner form in z = h^2, highest first.
-_SINC_COEFFS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
+"""Numbers per block and component (B robots x steps): large enough to hide numpy's per-call
+cost, small enough for cache."""
+MIN_BLOCK = 16
+"""Fewest steps per block, however large the batch."""
 
 
 def integrate(
@@ -73,34 +73,33 @@ def integrate(
     """Integrate body twists into ground-frame poses.
 
     Args:
-        twists: with ``interp="hold"``, (N, 3): row k = (u, v, r) held over [t_k, t_k+1).
-            With ``interp="linear"``, (N+1, 3): row k is the twist *at* t_k and the twist
-            varies linearly between rows (``euler`` samples it at t_k; ``exact`` refuses,
-            as a linearly varying twist has no closed-form step; use ``rk4``).
+        twists: with ``interp="hold"``, (N, 3) or (B, N, 3): row k = (u, v, r) held over
+            [t_k, t_k+1). With ``interp="linear"``, (N+1, 3) or (B, N+1, 3): row k is the twist
+            *at* t_k and the twist varies linearly between rows (``euler`` samples it at t_k;
+            ``exact`` refuses, as a linearly varying twist has no closed-form step; use ``rk4``).
         dt: step, s (positive, finite).
-        initial: pose at t_0, (x m, y m, psi rad), ground frame.
+        initial: pose at t_0, (x m, y m, psi rad), ground frame: (3,), or (B, 3) per robot.
         method: ``"exact"``, ``"euler"`` or ``"rk4"``.
         interp: ``"hold"`` or ``"linear"``, as above.
 
     Returns:
-        (N+1, 3) poses (x, y, psi); row 0 is ``initial``; psi unwrapped.
+        (N+1, 3) poses (x, y, psi), or (B, N+1, 3); row 0 is ``initial``; psi unwrapped.
     """
-    z, h, eta0 = _check(twists, dt, initial, method, interp)
+    z, h, eta0, single = _check(twists, dt, initial, method, interp)
     if interp == "linear":
         if method == "exact":
-            raise OptionError("the exact integrator needs wheel speeds held over each step, and this schedule "
-                              "interpolates them linearly (--interp linear or its '# interpolate: linear' line)",
-                              source="--integrator",
-                              hint="use --integrator rk4, or --interp hold to hold each row's speeds")
-        start, end = z[:-1], z[1:]
-        if method == "euler":
-            return _euler(start, h, eta0)
-        return _rk4(start, end, h, eta0)
-    if method == "exact":
-        return _exact(z, h, eta0)
-    if method == "euler":
-        return _euler(z, h, eta0)
-    return _rk4(z, z, h, eta0)
+            raise OptionError("the exact integrator needs wheel speeds held over each step, and these twists "
+                              "vary linearly between steps", source="method",
+                              hint="use method rk4, or hold each row's speeds (interp hold)")
+        start, end = z[:, :-1], z[:, 1:]
+        out = _euler(start, h, eta0) if method == "euler" else _rk4(start, end, h, eta0)
+    elif method == "exact":
+        out = _exact(z, h, eta0)
+    elif method == "euler":
+        out = _euler(z, h, eta0)
+    else:
+        out = _rk4(z, z, h, eta0)
+    return out[0] if single else out
 
 
 def integrate_constant(
@@ -110,23 +109,23 @@ def integrate_constant(
     initial: np.ndarray | tuple[float, float, float] = (0.0, 0.0, 0.0),
     method: str = "exact",
 ) -> np.ndarray:
-    """Integrate one constant body twist (3,) for ``steps`` steps of ``dt``: (steps+1, 3) poses.
+    """Integrate one constant body twist (3,) (or one per robot, (B, 3)) for ``steps`` steps.
 
-    ``exact`` evaluates the closed-form arc at each t_k = k dt (see :func:`arc`), so nothing
-    accumulates; ``euler`` and ``rk4`` run their general schemes on the repeated twist
-    (broadcast, not copied).
+    Returns (steps+1, 3) poses, or (B, steps+1, 3). ``exact`` evaluates the closed-form arc
+    at each t_k = k dt (see :func:`arc`), so nothing accumulates; ``euler`` and ``rk4`` run
+    their general schemes on the repeated twist (broadcast, not copied).
     """
     zeta = np.asarray(twist, dtype=float)
-    if zeta.shape != (3,):
-        raise OptionError(f"a twist is (u, v, r), 3 values; got shape {zeta.shape}", source="twist")
+    if zeta.shape[-1:] != (3,) or zeta.ndim > 2:
+        raise OptionError(f"a twist is (u, v, r), 3 values (or (B, 3)); got shape {zeta.shape}", source="twist")
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or not 1 <= steps <= MAX_STEPS:
         raise OptionError(f"steps must be a whole number from 1 to {MAX_STEPS:,}, got {steps!r}", source="steps")
     if method == "exact":
-        _check(zeta[None, :], dt, initial, method, "hold")
+        _check(zeta[..., None, :], dt, initial, method, "hold")
         t = np.arange(int(steps) + 1, dtype=float)
         t *= float(dt)
         return arc(zeta, t, initial)
-    return integrate(np.broadcast_to(zeta, (int(steps), 3)), dt, initial, method)
+    return integrate(np.broadcast_to(zeta[..., None, :], zeta.shape[:-1] + (int(steps), 3)), dt, initial, method)
 
 
 def arc(
@@ -134,126 +133,121 @@ def arc(
     t: np.ndarray,
     initial: np.ndarray | tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> np.ndarray:
-    """The pose (len(t), 3) reached after time t (s, shape (m,)) at constant body twist (3,).
+    """The pose (m, 3) reached after times t (s, (m,)) at a constant body twist (3,).
 
-    The SE(2) exponential: psi = psi0 + r t and the ground displacement is the chord
+    With a twist (B, 3) (and initial (3,) or (B, 3)), poses (B, m, 3). The SE(2)
+    exponential: psi = psi0 + r t and the ground displacement is the chord
     ``t * sinc(r t / 2) * R(psi0 + r t / 2) (u, v)``, so a full circle closes to round-off.
     """
-    u, v, r = (float(c) for c in np.asarray(twist, dtype=float))
-    x0, y0, psi0 = (float(c) for c in np.asarray(initial, dtype=float))
+    zeta = np.asarray(twist, dtype=float)
+    single = zeta.ndim == 1
+    zeta = zeta.reshape(-1, 3)
+    eta0 = np.broadcast_to(np.asarray(initial, dtype=float), zeta.shape)
     t = np.asarray(t, dtype=float)
-    out = np.empty((len(t), 3))
+    out = np.empty((len(zeta), len(t), 3))
+    u, v, r = (zeta[:, j:j + 1] for j in range(3))
+    x0, y0, psi0 = (eta0[:, j:j + 1] for j in range(3))
     half = t * (0.5 * r)
     mid = half + psi0
-    scale = _sinc(half)
+    scale = sinc(half)
     scale *= t
     c, s = np.cos(mid), np.sin(mid)
-    np.multiply(c, u, out=out[:, 0])
-    out[:, 0] -= s * v
-    out[:, 0] *= scale
-    out[:, 0] += x0
-    np.multiply(s, u, out=out[:, 1])
-    out[:, 1] += c * v
-    out[:, 1] *= scale
-    out[:, 1] += y0
-    np.multiply(t, r, out=out[:, 2])
-    out[:, 2] += psi0
-    return out
+    np.multiply(c, u, out=out[..., 0])
+    out[..., 0] -= s * v
+    out[..., 0] *= scale
+    out[..., 0] += x0
+    np.multiply(s, u, out=out[..., 1])
+    out[..., 1] += c * v
+    out[..., 1] *= scale
+    out[..., 1] += y0
+    np.multiply(t, r, out=out[..., 2])
+    out[..., 2] += psi0
+    return out[0] if single else out
 
 
 # --------------------------------------------------------------------------------------
-# internals
+# internals: every array has a leading batch axis B (1 for a single run)
 
 
 def _check(twists: np.ndarray, dt: float, initial: object, method: str, interp: str
-           ) -> tuple[np.ndarray, float, np.ndarray]:
+           ) -> tuple[np.ndarray, float, np.ndarray, bool]:
     if method not in METHODS:
-        raise OptionError(f"unknown integrator {method!r}", source="--integrator",
-                          hint="choose exact, euler or rk4")
+        raise OptionError(f"unknown integrator {method!r}", source="method", hint="choose exact, euler or rk4")
     if interp not in ("hold", "linear"):
-        raise OptionError(f"unknown interpolation {interp!r}", source="--interp", hint="choose hold or linear")
+        raise OptionError(f"unknown interpolation {interp!r}", source="interp", hint="choose hold or linear")
     if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating, np.integer)) \
             or not math.isfinite(dt) or dt <= 0:
-        raise OptionError(f"must be a positive number of seconds, got {dt!r}", source="--dt")
-    z = np.asarray(twists, dtype=float)
+        raise OptionError(f"must be a positive number of seconds, got {dt!r}", source="dt")
+    try:
+        z = np.asarray(twists, dtype=float)
+    except (TypeError, ValueError):
+        raise OptionError(f"expected twists as numbers, got {type(twists).__name__}", source="twists") from None
     minimum = 2 if interp == "linear" else 1
-    if z.ndim != 2 or z.shape[1] != 3 or len(z) < minimum:
+    single = z.ndim == 2
+    if z.ndim not in (2, 3) or z.shape[-1] != 3 or z.shape[-2] < minimum or (z.ndim == 3 and len(z) < 1):
         want = "(N+1, 3) knot twists, N >= 1" if interp == "linear" else "(N, 3) twists, N >= 1"
-        raise OptionError(f"expected {want}; got shape {z.shape}", source="twists")
-    if len(z) - (interp == "linear") > MAX_STEPS:
-        raise OptionError(f"{len(z):,} steps asked for; at most {MAX_STEPS:,} are allowed", source="twists")
-    eta0 = np.asarray(initial, dtype=float)
-    if eta0.shape != (3,) or not np.all(np.isfinite(eta0)):
-        raise OptionError(f"initial pose must be 3 finite values (x, y, psi); got {initial!r}", source="--initial")
-    return z, float(dt), eta0
-
-
-def _sinc(h: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """sin(h) / h elementwise (1 at h = 0), to the last bit."""
-    if out is None:
-        out = np.empty_like(h)
-    if h.size and float(np.max(np.abs(h))) <= _SINC_POLY_LIMIT:
-        z = np.multiply(h, h)
-        out.fill(_SINC_COEFFS[0])
-        for coeff in _SINC_COEFFS[1:]:
-            out *= z
-            out += coeff
-        return out
-    np.sin(h, out=out)
-    zero = h == 0
-    np.divide(out, h, out=out, where=~zero)
-    out[zero] = 1.0
-    return out
+        raise OptionError(f"expected {want} (or with a leading batch axis); got shape {z.shape}", source="twists")
+    if z.shape[-2] - (interp == "linear") > MAX_STEPS:
+        raise OptionError(f"{z.shape[-2]:,} steps asked for; at most {MAX_STEPS:,} are allowed", source="twists")
+    z = z[None] if single else z
+    try:
+        eta0 = np.array(np.broadcast_to(np.asarray(initial, dtype=float), (len(z), 3)))
+    except (TypeError, ValueError):
+        raise OptionError(f"initial pose must be 3 values (x, y, psi), or (B, 3); got {initial!r}",
+                          source="initial") from None
+    if not np.all(np.isfinite(eta0)):
+        raise OptionError(f"initial pose must be finite; got {initial!r}", source="initial")
+    return z, float(dt), eta0, single
 
 
 class _Sum:
-    """A compensated (double-double) running total, carried across blocks in Python floats."""
+    """Compensated (double-double) running totals, one per robot, carried across blocks."""
 
     __slots__ = ("hi", "lo")
 
-    def __init__(self, value: float) -> None:
-        self.hi, self.lo = float(value), 0.0
+    def __init__(self, value: np.ndarray) -> None:
+        self.hi, self.lo = np.array(value, dtype=float), np.zeros(len(value))
 
     def apply(self, local: np.ndarray, out: np.ndarray) -> None:
-        """out = total + local, rounded once (local is small next to the total)."""
-        np.add(local, self.lo, out=out)
-        out += self.hi
+        """out = total + local, rounded once (local (B, k) is small next to the total)."""
+        np.add(local, self.lo[:, None], out=out)
+        out += self.hi[:, None]
 
-    def advance(self, b: float) -> None:
-        """total += b, keeping the rounding error (Knuth's TwoSum: s + err == hi + b)."""
-        b = float(b)
+    def advance(self, b: np.ndarray) -> None:
+        """total += b (B,), keeping the rounding error (Knuth's TwoSum: s + err == hi + b)."""
         s = self.hi + b
         bb = s - self.hi
         err = (self.hi - (s - bb)) + (b - bb)
         self.hi, self.lo = s, self.lo + err
 
 
-def _blocks(n: int) -> range:
-    return range(0, n, CHUNK)
+def _blocks(batch: int, n: int) -> tuple[int, range]:
+    """Steps per block m for B robots (B m ~ CHUNK numbers), and the block starts."""
+    m = max(MIN_BLOCK, CHUNK // max(batch, 1))
+    return min(m, n), range(0, n, m)
 
 
 def _compensated_cumsum(a: np.ndarray, out: np.ndarray, work: np.ndarray, err: np.ndarray) -> None:
-    """out[0] = 0, out[1:] = cumulative sums of a (k,), with each addition's rounding error
-    recovered (TwoSum, vectorised: both operands of every addition are known once the plain
-    cumulative sum exists) and added back, so out is accurate to ~eps |out|, not k eps |out|.
-
-    ``work`` and ``err`` are (k,) scratch buffers.
+    """out[:, 0] = 0, out[:, 1:] = cumulative sums of a (B, k) along the steps, with each
+    addition's rounding error recovered (TwoSum, vectorised: both operands of every addition
+    are known once the plain cumulative sum exists) and added back, so out is accurate to
+    ~eps |out|, not k eps |out|. ``work`` and ``err`` are (B, k) scratch buffers.
     """
-    out[0] = 0.0
-    total = out[1:]
-    np.cumsum(a, out=total)
-    prev = out[:-1]
+    out[:, 0] = 0.0
+    total = out[:, 1:]
+    np.cumsum(a, axis=1, out=total)
+    prev = out[:, :-1]
     np.subtract(total, prev, out=work)        # bb = s - prev
     np.subtract(total, work, out=err)         # s - bb
     np.subtract(prev, err, out=err)           # prev - (s - bb)
     np.add(err, a, out=err)
     np.subtract(err, work, out=err)           # err = (prev - (s - bb)) + (a - bb)
-    np.cumsum(err, out=err)
+    np.cumsum(err, axis=1, out=err)
     total += err
 
 
 def _turn(local: np.ndarray, base: _Sum, c: np.ndarray, s: np.ndarray, work: np.ndarray) -> None:
-    """c, s = cos, sin of (base + local), local being the angle from the block's start.
+    """c, s = cos, sin of (base + local), local (B, k) being the angle from the block's start.
 
     numpy's sine and cosine of small arguments are 2-3x faster than of large ones (no
     argument reduction), and an unwrapped heading grows without bound; so trigonometry is
@@ -262,8 +256,8 @@ def _turn(local: np.ndarray, base: _Sum, c: np.ndarray, s: np.ndarray, work: np.
     ``local`` is overwritten.
     """
     hi, lo = base.hi, base.lo
-    cb = math.cos(hi) - math.sin(hi) * lo  # cos, sin of hi + lo to first order in lo (|lo| < ulp)
-    sb = math.sin(hi) + math.cos(hi) * lo
+    cb = (np.cos(hi) - np.sin(hi) * lo)[:, None]  # cos, sin of hi + lo to first order in lo (|lo| < ulp)
+    sb = (np.sin(hi) + np.cos(hi) * lo)[:, None]
     np.cos(local, out=c)
     np.sin(local, out=s)
     np.multiply(s, sb, out=work)   # sb sl
@@ -275,45 +269,45 @@ def _turn(local: np.ndarray, base: _Sum, c: np.ndarray, s: np.ndarray, work: np.
 
 
 def _exact(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
-    """Held twists (N, 3) -> poses (N+1, 3), one SE(2) exponential per step.
+    """Held twists (B, N, 3) -> poses (B, N+1, 3), one SE(2) exponential per step.
 
     In complex form the step's ground displacement is ``dt sinc(th/2) e^{i psi_m} (u + i v)``;
     a complex product and one complex cumulative sum do x and y together.
     """
-    n = len(z)
-    out = np.empty((n + 1, 3))
-    out[0] = eta0
-    psi, xs, ys = _Sum(eta0[2]), _Sum(eta0[0]), _Sum(eta0[1])
-    m = min(CHUNK, n)
-    cum = np.empty(m + 1)  # heading change from block start, at step starts and the block end
-    half, scale, loc, c, s, work = (np.empty(m) for _ in range(6))
-    rot, disp = np.empty(m, complex), np.empty(m, complex)
-    block = np.empty((m, 3))  # poses of a block, copied out in one contiguous write
-    for k0 in _blocks(n):
-        k1 = min(k0 + CHUNK, n)
+    nb, n = z.shape[0], z.shape[1]
+    out = np.empty((nb, n + 1, 3))
+    out[:, 0] = eta0
+    psi, xs, ys = _Sum(eta0[:, 2]), _Sum(eta0[:, 0]), _Sum(eta0[:, 1])
+    m, starts = _blocks(nb, n)
+    cum = np.empty((nb, m + 1))  # heading change from block start, at step starts and the block end
+    half, scale, loc, c, s, work = (np.empty((nb, m)) for _ in range(6))
+    rot, disp = np.empty((nb, m), complex), np.empty((nb, m), complex)
+    block = np.empty((nb, m, 3))  # poses of a block, copied out in one write
+    for k0 in starts:
+        k1 = min(k0 + m, n)
         k = k1 - k0
         half_, scale_, loc_, c_, s_, work_, rot_, disp_ = (
-            a[:k] for a in (half, scale, loc, c, s, work, rot, disp))
-        np.multiply(z[k0:k1, 2], h, out=half_)      # th = r dt ...
-        _compensated_cumsum(half_, cum[:k + 1], c_, s_)  # ... summed within the block
-        half_ *= 0.5                                 # th / 2
-        _sinc(half_, out=scale_)
-        scale_ *= h                                  # dt sinc(th / 2)
-        np.add(cum[:k], half_, out=loc_)             # psi_m - psi_block: mid-step heading in the block
-        _turn(loc_, psi, c_, s_, work_)              # cos, sin of the absolute psi_m
-        psi.apply(cum[1:k + 1], block[:k, 2])
-        psi.advance(cum[k])
-        np.multiply(c_, scale_, out=rot_.real)       # rot = dt sinc(th/2) e^{i psi_m}
+            a[:, :k] for a in (half, scale, loc, c, s, work, rot, disp))
+        np.multiply(z[:, k0:k1, 2], h, out=half_)        # th = r dt ...
+        _compensated_cumsum(half_, cum[:, :k + 1], c_, s_)  # ... summed within the block
+        half_ *= 0.5                                      # th / 2
+        sinc(half_, out=scale_)
+        scale_ *= h                                       # dt sinc(th / 2)
+        np.add(cum[:, :k], half_, out=loc_)               # psi_m - psi_block: mid-step heading in the block
+        _turn(loc_, psi, c_, s_, work_)                   # cos, sin of the absolute psi_m
+        psi.apply(cum[:, 1:k + 1], block[:, :k, 2])
+        psi.advance(cum[:, k])
+        np.multiply(c_, scale_, out=rot_.real)            # rot = dt sinc(th/2) e^{i psi_m}
         np.multiply(s_, scale_, out=rot_.imag)
-        disp_.real[:] = z[k0:k1, 0]                  # u + i v
-        disp_.imag[:] = z[k0:k1, 1]
+        disp_.real[:] = z[:, k0:k1, 0]                    # u + i v
+        disp_.imag[:] = z[:, k0:k1, 1]
         disp_ *= rot_
-        np.cumsum(disp_, out=disp_)
-        xs.apply(disp_.real, block[:k, 0])
-        xs.advance(disp_[-1].real)
-        ys.apply(disp_.imag, block[:k, 1])
-        ys.advance(disp_[-1].imag)
-        out[k0 + 1:k1 + 1] = block[:k]
+        np.cumsum(disp_, axis=1, out=disp_)
+        xs.apply(disp_.real, block[:, :k, 0])
+        xs.advance(disp_[:, -1].real)
+        ys.apply(disp_.imag, block[:, :k, 1])
+        ys.advance(disp_[:, -1].imag)
+        out[:, k0 + 1:k1 + 1] = block[:, :k]
     return out
 
 
@@ -323,23 +317,23 @@ def _euler(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
     ``x[k+1] = x[k] + dt * (cos(psi[k]) u - sin(psi[k]) v)`` is a cumulative sum of the
     terms after the first is added to the running value, so blocks continue bit for bit.
     """
-    n = len(z)
-    out = np.empty((n + 1, 3))
-    out[0] = eta0
-    m = min(CHUNK, n)
-    c, s, d, tmp = (np.empty(m) for _ in range(4))
-    block = np.empty((m + 1, 3))  # row 0: the pose the block starts from
-    block[0] = eta0
-    for k0 in _blocks(n):
-        k1 = min(k0 + CHUNK, n)
+    nb, n = z.shape[0], z.shape[1]
+    out = np.empty((nb, n + 1, 3))
+    out[:, 0] = eta0
+    m, starts = _blocks(nb, n)
+    c, s, d, tmp = (np.empty((nb, m)) for _ in range(4))
+    block = np.empty((nb, m + 1, 3))  # row 0: the pose the block starts from
+    block[:, 0] = eta0
+    for k0 in starts:
+        k1 = min(k0 + m, n)
         k = k1 - k0
-        u, v, r = z[k0:k1, 0], z[k0:k1, 1], z[k0:k1, 2]
-        c_, s_, d_, tmp_ = (a[:k] for a in (c, s, d, tmp))
-        np.multiply(r, h, out=d_)                    # dt * r
-        d_[0] += block[0, 2]
-        np.cumsum(d_, out=block[1:k + 1, 2])         # psi_{k+1} = psi_k + dt r_k
-        np.cos(block[:k, 2], out=c_)
-        np.sin(block[:k, 2], out=s_)
+        u, v, r = z[:, k0:k1, 0], z[:, k0:k1, 1], z[:, k0:k1, 2]
+        c_, s_, d_, tmp_ = (a[:, :k] for a in (c, s, d, tmp))
+        np.multiply(r, h, out=d_)                         # dt * r
+        d_[:, 0] += block[:, 0, 2]
+        np.cumsum(d_, axis=1, out=block[:, 1:k + 1, 2])   # psi_{k+1} = psi_k + dt r_k
+        np.cos(block[:, :k, 2], out=c_)
+        np.sin(block[:, :k, 2], out=s_)
         for col, (a, b, sign) in ((0, (c_, s_, -1.0)), (1, (s_, c_, 1.0))):
             # x: cos u - sin v; y: sin u + cos v (J(psi) zeta, the seed's eq. 1.1)
             np.multiply(a, u, out=d_)
@@ -349,37 +343,37 @@ def _euler(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
             else:
                 d_ += tmp_
             d_ *= h
-            d_[0] += block[0, col]
-            np.cumsum(d_, out=block[1:k + 1, col])
-        out[k0 + 1:k1 + 1] = block[1:k + 1]
-        block[0] = block[k]
+            d_[:, 0] += block[:, 0, col]
+            np.cumsum(d_, axis=1, out=block[:, 1:k + 1, col])
+        out[:, k0 + 1:k1 + 1] = block[:, 1:k + 1]
+        block[:, 0] = block[:, k]
     return out
 
 
 def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
-    """RK4 for eta' = J(psi) zeta(t), zeta linear over each step from z0[k] to z1[k].
+    """RK4 for eta' = J(psi) zeta(t), zeta linear over each step from z0[:, k] to z1[:, k].
 
     Stages: zeta at t_k, t_k + h/2 (the mean of the ends), t_k + h. Heading stages
     psi_k, psi_k + h/2 r0, psi_k + h/2 rm, psi_k + h rm; psi_{k+1} = psi_k + h/6 (r0 + 4 rm + r1),
     which is exact for linear r. Held twists pass z0 is z1.
     """
-    n = len(z0)
+    nb, n = z0.shape[0], z0.shape[1]
     held = z0 is z1
-    out = np.empty((n + 1, 3))
-    out[0] = eta0
-    psi, xs, ys = _Sum(eta0[2]), _Sum(eta0[0]), _Sum(eta0[1])
-    m = min(CHUNK, n)
-    cum = np.empty(m + 1)
-    base, ang, c, s, dx, dy, tmp, um, vm, rm = (np.empty(m) for _ in range(10))
-    block = np.empty((m, 3))
-    for k0 in _blocks(n):
-        k1 = min(k0 + CHUNK, n)
+    out = np.empty((nb, n + 1, 3))
+    out[:, 0] = eta0
+    psi, xs, ys = _Sum(eta0[:, 2]), _Sum(eta0[:, 0]), _Sum(eta0[:, 1])
+    m, starts = _blocks(nb, n)
+    cum = np.empty((nb, m + 1))
+    base, ang, c, s, dx, dy, tmp, um, vm, rm = (np.empty((nb, m)) for _ in range(10))
+    block = np.empty((nb, m, 3))
+    for k0 in starts:
+        k1 = min(k0 + m, n)
         k = k1 - k0
         a = slice(k0, k1)
         base_, ang_, c_, s_, dx_, dy_, tmp_, um_, vm_, rm_ = (
-            q[:k] for q in (base, ang, c, s, dx, dy, tmp, um, vm, rm))
-        u0, v0, r0 = z0[a, 0], z0[a, 1], z0[a, 2]
-        u1, v1, r1 = z1[a, 0], z1[a, 1], z1[a, 2]
+            q[:, :k] for q in (base, ang, c, s, dx, dy, tmp, um, vm, rm))
+        u0, v0, r0 = z0[:, a, 0], z0[:, a, 1], z0[:, a, 2]
+        u1, v1, r1 = z1[:, a, 0], z1[:, a, 1], z1[:, a, 2]
         if held:
             um_, vm_, rm_ = u0, v0, r0
         else:
@@ -394,9 +388,9 @@ def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarr
         tmp_ += r0
         tmp_ += r1
         tmp_ *= h / 6.0
-        _compensated_cumsum(tmp_, cum[:k + 1], c_, s_)
-        base_[:] = cum[:k]                           # psi_k - psi_block, block-relative
-        psi.apply(cum[1:k + 1], block[:k, 2])
+        _compensated_cumsum(tmp_, cum[:, :k + 1], c_, s_)
+        base_[:] = cum[:, :k]                             # psi_k - psi_block, block-relative
+        psi.apply(cum[:, 1:k + 1], block[:, :k, 2])
         dx_.fill(0.0)
         dy_.fill(0.0)
         stages = ((None, 0.0, u0, v0, 1.0), (r0, 0.5, um_, vm_, 2.0),
@@ -407,32 +401,24 @@ def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarr
             else:
                 np.multiply(rate, frac * h, out=ang_)
                 ang_ += base_
-            _turn(ang_, psi, c_, s_, tmp_)           # cos, sin of the absolute stage heading
+            _turn(ang_, psi, c_, s_, tmp_)                # cos, sin of the absolute stage heading
             # weight * J(angle) (uu, vv): x += w (c uu - s vv), y += w (s uu + c vv)
-            np.multiply(c_, uu, out=tmp_)
-            if weight != 1.0:
-                tmp_ *= weight
-            dx_ += tmp_
-            np.multiply(s_, vv, out=tmp_)
-            if weight != 1.0:
-                tmp_ *= weight
-            dx_ -= tmp_
-            np.multiply(s_, uu, out=tmp_)
-            if weight != 1.0:
-                tmp_ *= weight
-            dy_ += tmp_
-            np.multiply(c_, vv, out=tmp_)
-            if weight != 1.0:
-                tmp_ *= weight
-            dy_ += tmp_
-        psi.advance(cum[k])
+            for acc, trig, comp, sign in ((dx_, c_, uu, 1.0), (dx_, s_, vv, -1.0), (dy_, s_, uu, 1.0), (dy_, c_, vv, 1.0)):
+                np.multiply(trig, comp, out=tmp_)
+                if weight != 1.0:
+                    tmp_ *= weight
+                if sign > 0:
+                    acc += tmp_
+                else:
+                    acc -= tmp_
+        psi.advance(cum[:, k])
         dx_ *= h / 6.0
         dy_ *= h / 6.0
-        np.cumsum(dx_, out=dx_)
-        np.cumsum(dy_, out=dy_)
-        xs.apply(dx_, block[:k, 0])
-        xs.advance(dx_[-1])
-        ys.apply(dy_, block[:k, 1])
-        ys.advance(dy_[-1])
-        out[k0 + 1:k1 + 1] = block[:k]
+        np.cumsum(dx_, axis=1, out=dx_)
+        np.cumsum(dy_, axis=1, out=dy_)
+        xs.apply(dx_, block[:, :k, 0])
+        xs.advance(dx_[:, -1])
+        ys.apply(dy_, block[:, :k, 1])
+        ys.advance(dy_[:, -1])
+        out[:, k0 + 1:k1 + 1] = block[:, :k]
     return out

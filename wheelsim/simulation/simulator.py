@@ -1,12 +1,15 @@
-"""Robot + wheel-speed input -> Trajectory: the simulator (pure numpy apart from loading files).
+"""Robot + input -> Trajectory: the simulator, one path for every kind of input.
 
     traj = simulate(robot, omega=[1.5, -1.5, 1.5, -1.5], duration=10.0, dt=0.1)
+    traj = simulate(robot, WheelSpeeds(omega_per_step), dt=0.01)
+    traj = simulate(batch, omega=[...], duration=10, dt=0.01)      # a RobotBatch: (B, N+1, 3) poses
 
-Flow: the input (constant wheel speeds, a constant twist, per-step arrays or a schedule)
-becomes wheel speeds and body twists per step (:mod:`wheelsim.schedule`), the twists are
-integrated into poses (:mod:`wheelsim.integrate`), and the wheels' disagreement is reported
-as slip. Memory: besides the Trajectory's own arrays (t, pose, twist, omega and any slip,
-(N+1) rows each) only O(block) temporaries are allocated for per-step wheel speeds.
+Flow: the input (keyword forms become the typed inputs of :mod:`wheelsim.simulation.inputs`)
+is resolved into a per-step :class:`~wheelsim.simulation.plan.Plan` (wheel speeds, twists,
+steering angles), the twists are integrated into poses (:mod:`wheelsim.simulation.integrate`),
+and the wheels' disagreement is reported as slip. Memory: besides the Trajectory's own arrays
+(t, pose, twist, omega and any slip, (N+1) rows each) only O(block) temporaries and the plan's
+(N, 3) twists are allocated.
 """
 
 from __future__ import annotations
@@ -17,25 +20,18 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, WheelsimError
+from ..kinematics.castor import castor_swivel
 from ..kinematics.drive import Drive
-from ..kinematics.jacobian import Kinematics, analyze
-from ..kinematics.steering import castor_swivel, kinematics_at, steered_kinematics
+from ..kinematics.jacobian import Kinematics, analyze, apply
+from ..model.batch import RobotBatch
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
-from .integrate import CHUNK, METHODS, arc, integrate, integrate_constant
-from .schedule import (
-    Inputs,
-    Schedule,
-    TableSchedule,
-    constant_omega,
-    constant_twist,
-    load_schedule,
-    per_step_omega,
-    per_step_twist,
-    resolve,
-)
-from .timegrid import grid_times, step_count
+from .inputs import Input, Twists, WheelSpeeds
+from .integrate import METHODS, arc, integrate, integrate_constant
+from .plan import Plan, extend, make_plan, resolve
+from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
+from .timegrid import check_dt, grid_times, step_count
 from .trajectory import Trajectory
 
 DEFAULT_DURATION = 10.0
@@ -43,10 +39,12 @@ DEFAULT_DURATION = 10.0
 
 
 def simulate(
-    robot: Robot | str | os.PathLike[str],
+    robot: Robot | RobotBatch | str | os.PathLike[str],
+    inputs: Input | None = None,
+    *,
     omega: Any = None,
     twist: Any = None,
-    schedule: Schedule | str | os.PathLike[str] | None = None,
+    schedule: SegmentSchedule | TableSchedule | str | os.PathLike[str] | None = None,
     duration: float | None = None,
     dt: float = 0.1,
     initial: Any = (0.0, 0.0, 0.0),
@@ -54,175 +52,196 @@ def simulate(
     interp: str | None = None,
     steer: Any = None,
 ) -> Trajectory:
-    """Simulate a robot driven by wheel speeds, a twist or a schedule.
+    """Simulate a robot (or a batch of robots) driven by wheel speeds, a twist or a schedule.
 
     Args:
-        robot: a :class:`Robot` or the path of a robot file.
-        omega: wheel speeds, rad/s: (n,) constant, one per driven wheel in file order, or
-            (N, n), row k held over step k.
-        twist: body twist (u m/s, v m/s, r rad/s): (3,) constant or (N, 3) per step, turned
-            into wheel speeds with M; KinematicsError if the robot cannot make it. Steered
-            wheels turn along the twist (flip rule: never more than 90 degrees at once).
-        schedule: a Schedule (:mod:`wheelsim.schedule`) or the path of a YAML/CSV schedule.
+        robot: a :class:`Robot`, a :class:`RobotBatch` of B robots, or a robot file's path.
+        inputs: a typed input (WheelSpeeds, Twists, a schedule); or use one keyword form:
+        omega: wheel speeds, rad/s: (n,) constant, one per driven wheel in file order; (N, n),
+            row k held over step k; (B, N, n) per member of a batch.
+        twist: body twist (u m/s, v m/s, r rad/s): (3,) constant, (N, 3) per step or (B, N, 3);
+            turned into wheel speeds with each robot's M; KinematicsError if it cannot make it.
+            Steered wheels turn along the twist (flip rule: never more than 90 degrees at once).
+        schedule: a schedule (:mod:`wheelsim.simulation.schedule_files`) or a YAML/CSV path.
         duration: s. Default: 10 s for constant inputs, N dt for per-step arrays, the whole
             schedule for a schedule (a shorter duration runs its start).
         dt: step, s. ``duration`` must be a whole number of steps.
-        initial: pose at t = 0, (x m, y m, psi **radians**), ground frame.
-        steer: with ``omega``, the steered wheels' angles, **radians** from body x: (m,)
-            constant or (N, m) per step; default their theta in the robot file.
+        initial: pose at t = 0, (x m, y m, psi **radians**), ground frame; (B, 3) for a batch.
         integrator: ``exact`` (default for held speeds), ``euler`` or ``rk4`` (default for
             linearly interpolated CSV schedules, which ``exact`` cannot integrate).
         interp: ``hold`` or ``linear``, for CSV schedules (overrides the file's setting).
+        steer: with ``omega``, the steered wheels' angles, **radians** from body x: (m,)
+            constant or (N, m) per step; default their theta in the robot file.
 
     Returns:
         Trajectory with t (N+1,), pose (N+1, 3), twist (N+1, 3), omega (N+1, n); slip
-        (N+1, n) when the robot has wheel-speed combinations its wheels cannot all roll
-        (more driven wheels than independent motions, e.g. 4 mecanum wheels for 3 twist
-        components), else None; side_slip (N+1, k) when some wheels have a sliding
-        constraint (fixed or steered wheels).
+        (N+1, n) when the wheels can fight (more driven wheels than independent motions),
+        side_slip (N+1, k) when some wheels cannot slide; for a batch every array but t has
+        a leading axis B. Errors are WheelsimErrors naming these parameters.
     """
+    rob = _robot(robot)
+    inp = _input(inputs, omega, twist, schedule, steer, interp)
+    if integrator is not None and integrator not in METHODS:
+        raise OptionError(f"unknown integrator {integrator!r}", source="integrator", hint="choose exact, euler or rk4")
+    if duration is not None:
+        step_count(duration, dt)
+    check_dt(dt)
+    size = len(rob) if isinstance(rob, RobotBatch) else None
+    eta0 = _initial(initial, size)
     with np.errstate(over="ignore", invalid="ignore"):
-        traj = _simulate(robot, omega, twist, schedule, duration, dt, initial, integrator, interp, steer)
+        if isinstance(rob, RobotBatch):
+            traj = _simulate_batch(rob, inp, duration, float(dt), eta0, integrator)
+        else:
+            traj = _simulate_one(rob, inp, duration, float(dt), eta0, integrator)
     # A non-finite twist anywhere reaches the last pose (cumulative sums carry inf and NaN)
-    if not np.isfinite(traj.pose[-1]).all():
-        source = "--omega" if omega is not None else "--twist" if twist is not None else "--schedule"
+    if not np.isfinite(traj.pose[..., -1, :]).all():
         raise OptionError("the motion overflows: wheel speeds or twists this large leave no finite pose",
-                          source=source, hint="use physical speeds (rad/s, m/s)")
+                          source=_input_name(inp), hint="use physical speeds (rad/s, m/s)")
     return traj
 
 
-def _simulate(robot: Robot | str | os.PathLike[str], omega: Any, twist: Any, schedule: Any, duration: float | None,
-              dt: float, initial: Any, integrator: str | None, interp: str | None, steer: Any) -> Trajectory:
-    rob = robot if isinstance(robot, Robot) else load_robot(robot)
-    given = [name for name, value in (("omega", omega), ("twist", twist), ("schedule", schedule))
+def _robot(robot: object) -> Robot | RobotBatch:
+    if isinstance(robot, (Robot, RobotBatch)):
+        return robot
+    if isinstance(robot, (str, os.PathLike)):
+        return load_robot(robot)
+    raise OptionError(f"expected a Robot, a RobotBatch or a robot file's path, got {type(robot).__name__}",
+                      source="robot")
+
+
+def _input(inputs: object, omega: Any, twist: Any, schedule: Any, steer: Any, interp: str | None) -> Input:
+    """The one input, from the typed form or exactly one keyword form."""
+    given = [name for name, value in (("inputs", inputs), ("omega", omega), ("twist", twist), ("schedule", schedule))
              if value is not None]
     if len(given) != 1:
         raise OptionError("give exactly one of omega, twist or schedule" +
-                          (f" (got {' and '.join(given)})" if given else ""),
-                          source="--" + given[1] if len(given) > 1 else "--omega",
-                          hint="e.g. --omega 1.5,-1.5,1.5,-1.5, --twist 0,0.45,0 or --schedule FILE")
-    if integrator is not None and integrator not in METHODS:
-        raise OptionError(f"unknown integrator {integrator!r}", source="--integrator",
-                          hint="choose exact, euler or rk4")
+                          (f" (got {' and '.join(given)})" if len(given) > 1 else ""),
+                          source=given[1] if len(given) > 1 else "omega",
+                          hint="e.g. omega=[1.5, -1.5, 1.5, -1.5], twist=[0, 0.45, 0] or schedule='file.yaml'")
     if interp is not None and interp not in ("hold", "linear"):
-        raise OptionError(f"unknown interpolation {interp!r}", source="--interp", hint="choose hold or linear")
-    if interp is not None and schedule is None:
-        raise OptionError("--interp applies to CSV schedules only", source="--interp")
-    eta0 = _initial(initial)
-    kin = Kinematics.of(rob)
-    if omega is not None:
-        kin.require_driven()
-    drive = Drive(rob) if rob.arrays().steered.any() else None
-    if steer is not None and (drive is None or omega is None):
-        raise OptionError("steering angles go with wheel speeds of a robot with steered wheels"
-                          if drive is not None else f"robot {rob.name!r} has no steered wheels", source="--steer")
-    steer_v = None if steer is None else _angles(steer, len(drive.steered), np.ndim(omega) == 2)
-
-    if schedule is not None:
-        sched = load_schedule(schedule, interp) if isinstance(schedule, (str, os.PathLike)) else schedule
-        if interp is not None and isinstance(sched, TableSchedule):
-            sched = dataclasses.replace(sched, interp=interp)
-        steps = None if duration is None else step_count(duration, dt)
-        step_count(dt, dt)  # validates dt before the schedule is cut into steps of it
-        inputs = resolve(sched, kin, float(dt), steps, float(eta0[2]), drive)
-        total = sched.duration if duration is None else float(duration)
-        return _run(rob, kin, inputs, total, float(dt), eta0, integrator, drive)
-
-    value = np.asarray(omega if omega is not None else twist, dtype=float)
-    if value.ndim == 1:
-        angles = None
-        if drive is not None:
-            if twist is not None:
-                kin, angles = steered_kinematics(rob, value)
-            else:
-                angles = drive.rest if steer_v is None else steer_v
-                kin = kinematics_at(rob, angles)
-        inputs = constant_omega(kin, value, "--omega") if omega is not None else constant_twist(kin, value, "--twist")
-        total = DEFAULT_DURATION if duration is None else float(duration)
-        inputs = dataclasses.replace(inputs, steps=step_count(total, dt), steer=angles)
-        return _run(rob, kin, inputs, total, float(dt), eta0, integrator, drive)
-
-    if omega is not None and drive is None:
-        return _per_step_omega(rob, kin, value, duration, float(dt) if _number(dt) else dt, eta0, integrator)
-    if omega is not None:
-        inputs = per_step_omega(kin, value, "--omega")
-        angles = np.broadcast_to(drive.rest if steer_v is None else steer_v, (inputs.steps, len(drive.steered)))
-        inputs = dataclasses.replace(inputs, twist=drive.twist_of(inputs.omega, angles), steer=angles)
+        raise OptionError(f"unknown interpolation {interp!r}", source="interp", hint="choose hold or linear")
+    if steer is not None and omega is None:
+        raise OptionError("steering angles go with wheel speeds (omega); twists and schedules steer the wheels "
+                          "themselves", source="steer")
+    result: Input
+    if inputs is not None:
+        if not isinstance(inputs, (WheelSpeeds, Twists, SegmentSchedule, TableSchedule)):
+            raise OptionError(f"expected WheelSpeeds, Twists or a schedule, got {type(inputs).__name__}",
+                              source="inputs", hint="or pass omega=..., twist=... or schedule=...")
+        result = inputs
+    elif omega is not None:
+        result = WheelSpeeds(omega, steer)
+    elif twist is not None:
+        result = Twists(twist)
+    elif isinstance(schedule, (str, os.PathLike)):
+        result = load_schedule(schedule, interp)
+    elif isinstance(schedule, (SegmentSchedule, TableSchedule)):
+        result = schedule
     else:
-        inputs = per_step_twist(kin, value, "--twist", drive)
-    total = _per_step_duration(inputs.steps, duration, dt)
-    return _run(rob, kin, inputs, total, float(dt), eta0, integrator, drive)
+        raise OptionError(f"expected a schedule or a schedule file's path, got {type(schedule).__name__}",
+                          source="schedule")
+    if interp is not None:
+        if not isinstance(result, TableSchedule):
+            raise OptionError("interp applies to CSV schedules only", source="interp")
+        result = dataclasses.replace(result, interp="linear" if interp == "linear" else "hold")
+    return result
 
 
-def _angles(steer: Any, m: int, per_step: bool) -> np.ndarray:
-    """Steering angles as (m,) or (N, m) finite floats, rad."""
-    try:
-        a = np.array(steer, dtype=float)
-    except (TypeError, ValueError):
-        raise OptionError(f"steering angles must be numbers, got {steer!r}", source="--steer") from None
-    if a.shape[-1:] != (m,) or a.ndim > (2 if per_step else 1) or not np.all(np.isfinite(a)):
-        raise OptionError(f"expected {m} finite steering angles (one per steered wheel)"
-                          + (" per step" if a.ndim == 2 else "") + f", got shape {a.shape}", source="--steer")
-    return a
+def _input_name(inp: Input) -> str:
+    return "omega" if isinstance(inp, WheelSpeeds) else "twist" if isinstance(inp, Twists) else "schedule"
 
 
-def _number(x: Any) -> bool:
-    return isinstance(x, (int, float, np.floating, np.integer)) and not isinstance(x, bool)
-
-
-def _initial(initial: Any) -> np.ndarray:
+def _initial(initial: Any, size: int | None) -> np.ndarray:
+    """The initial pose (3,), or (B, 3) for a batch (a single pose is shared)."""
+    shape = "(x m, y m, psi rad)" + (f", or ({size}, 3)" if size else "")
+    if isinstance(initial, (str, bytes, dict)):
+        raise OptionError(f"initial pose must be 3 numbers {shape}, got {initial!r}", source="initial")
     try:
         eta0 = np.array(initial, dtype=float)
     except (TypeError, ValueError):
-        raise OptionError(f"initial pose must be 3 numbers (x m, y m, psi rad), got {initial!r}",
-                          source="--initial") from None
-    if eta0.shape != (3,) or not np.all(np.isfinite(eta0)):
-        raise OptionError(f"initial pose must be 3 finite numbers (x m, y m, psi rad), got {initial!r}",
-                          source="--initial")
-    return eta0
+        raise OptionError(f"initial pose must be 3 numbers {shape}, got {initial!r:.60}", source="initial") from None
+    ok = eta0.shape == (3,) or (size is not None and eta0.shape == (size, 3))
+    if not ok or not np.all(np.isfinite(eta0)):
+        raise OptionError(f"initial pose must be 3 finite numbers {shape}, got {initial!r:.60}", source="initial")
+    return eta0 if size is None else np.array(np.broadcast_to(eta0, (size, 3)))
 
 
-def _per_step_duration(steps: int, duration: float | None, dt: float) -> float:
-    """The duration of N per-step rows, checking a given duration agrees with N dt."""
-    total = steps * dt if duration is None else duration
-    if step_count(total, dt) != steps:
-        raise OptionError(f"{steps} rows of per-step speeds at dt {dt:g} s last {steps * dt:g} s, "
-                          f"not duration {duration:g} s", source="--duration",
-                          hint="omit duration or give one row per step")
-    return float(total)
+def _steps_of(inp: Input, duration: float | None, dt: float) -> int | None:
+    """N when the duration decides it (given, or the default for constant inputs)."""
+    constant = isinstance(inp, (WheelSpeeds, Twists)) and not inp.per_step
+    if duration is None and not constant:
+        return None
+    return step_count(DEFAULT_DURATION if duration is None else duration, dt)
+
+
+def _total(inp: Input, plan: Plan, duration: float | None, dt: float) -> float:
+    """The run's length, s, checking a duration given with per-step inputs agrees with N dt."""
+    if duration is not None:
+        if isinstance(inp, (WheelSpeeds, Twists)) and inp.per_step and step_count(duration, dt) != plan.steps:
+            raise OptionError(f"{plan.steps} rows of per-step inputs at dt {dt:g} s last {plan.steps * dt:g} s, "
+                              f"not duration {duration:g} s", source="duration",
+                              hint="omit duration, or give one row per step")
+        return float(duration)
+    if isinstance(inp, (SegmentSchedule, TableSchedule)):
+        return inp.duration
+    if isinstance(inp, (WheelSpeeds, Twists)) and not inp.per_step:
+        return DEFAULT_DURATION
+    return plan.steps * dt
+
+
+def _simulate_one(rob: Robot, inp: Input, duration: float | None, dt: float, eta0: np.ndarray,
+                  integrator: str | None) -> Trajectory:
+    kin = Kinematics.of(rob)
+    drive = Drive(rob) if rob.arrays().steered.any() else None
+    plan, kin = make_plan(inp, kin, dt, _steps_of(inp, duration, dt), float(eta0[2]), drive)
+    total = _total(inp, plan, duration, dt)
+    return _run(rob, kin, plan, total, dt, eta0, integrator, drive)
+
+
+def _run(rob: Robot, kin: Kinematics, plan: Plan, total: float, dt: float, eta0: np.ndarray,
+         integrator: str | None, drive: Drive | None) -> Trajectory:
+    n_steps = plan.steps
+    method = integrator or ("rk4" if plan.mode == "linear" else "exact")
+    t = grid_times(n_steps, total)
+    steer = plan.steer
+    if plan.mode == "constant":
+        # the exact closed-form arc at the grid times themselves (t_3 = 0.3, not 3 * 0.1)
+        pose = arc(plan.twist, t, eta0) if method == "exact" else \
+            integrate_constant(plan.twist, n_steps, dt, eta0, method)
+        omega = np.empty((n_steps + 1, len(kin.wheels)))
+        omega[:] = plan.omega
+        twist = np.empty((n_steps + 1, 3))
+        twist[:] = plan.twist
+        steer = None if steer is None else np.broadcast_to(steer, (n_steps + 1, len(steer)))
+    elif plan.mode == "hold":
+        pose = integrate(plan.twist, dt, eta0, method)
+        omega, twist = extend(plan.omega), extend(plan.twist)
+        steer = None if steer is None else extend(steer)
+    else:
+        pose = integrate(plan.twist, dt, eta0, method, interp="linear")
+        omega, twist = plan.omega, plan.twist
+    traj = _trajectory(rob.name, kin, t, pose, twist, omega, method, plan.mode)
+    return _with_wheel_angles(traj, rob, drive, steer, dt)
 
 
 def _fights(kin: Kinematics) -> bool:
     """True when some wheel-speed combinations cannot all be rolled: slip is worth reporting."""
-    return len(kin.M) > 0 and analyze(kin).fighting.shape[0] > 0
+    single = kin.member(0) if kin.batched else kin
+    return len(kin.wheels) > 0 and analyze(single).fighting.shape[0] > 0
 
 
-def _run(rob: Robot, kin: Kinematics, inputs: Inputs, total: float, dt: float, eta0: np.ndarray,
-         integrator: str | None, drive: Drive | None = None) -> Trajectory:
-    n_steps = inputs.steps
-    method = integrator or ("rk4" if inputs.mode == "linear" else "exact")
-    t = grid_times(n_steps, total)
-    if inputs.mode == "constant":
-        if method == "exact":
-            # the closed-form arc at the grid times themselves (t_3 = 0.3, not 3 * 0.1)
-            pose = arc(inputs.twist, t, eta0)
-        else:
-            pose = integrate_constant(inputs.twist, n_steps, dt, eta0, method)
-        omega = np.empty((n_steps + 1, len(kin.wheels)))
-        omega[:] = inputs.omega
-        twist = np.empty((n_steps + 1, 3))
-        twist[:] = inputs.twist
-        steer = None if inputs.steer is None else np.broadcast_to(inputs.steer, (n_steps + 1, len(inputs.steer)))
-    elif inputs.mode == "hold":
-        pose = integrate(inputs.twist, dt, eta0, method)
-        omega = _extend(inputs.omega)
-        twist = _extend(inputs.twist)
-        steer = None if inputs.steer is None else _extend(inputs.steer)
-    else:
-        pose = integrate(inputs.twist, dt, eta0, method, interp="linear")
-        omega, twist, steer = inputs.omega, inputs.twist, inputs.steer
-    traj = _trajectory(rob, kin, t, pose, twist, omega, method, inputs.mode)
-    return _with_wheel_angles(traj, rob, drive, steer, dt)
+def _trajectory(name: str, kin: Kinematics, t: np.ndarray, pose: np.ndarray, twist: np.ndarray,
+                omega: np.ndarray, method: str, mode: str) -> Trajectory:
+    slip = None
+    if _fights(kin):
+        # slip = omega - M zeta, written into one buffer (no (N+1, n) temporary)
+        slip = np.empty(np.broadcast_shapes(omega.shape, twist.shape[:-1] + (len(kin.wheels),)))
+        slip[...] = apply(kin.M, twist)
+        np.subtract(omega, slip, out=slip)
+    side = apply(kin.S, twist) if kin.S.shape[-2] else None
+    return Trajectory(name, tuple(str(w) for w in kin.wheels), t, pose, twist, omega, slip,
+                      tuple(str(w) for w in kin.sliding_wheels), side,
+                      integrator=method, interp="linear" if mode == "linear" else "hold")
 
 
 def _with_wheel_angles(traj: Trajectory, rob: Robot, drive: Drive | None, steer: np.ndarray | None,
@@ -244,61 +263,95 @@ def _with_wheel_angles(traj: Trajectory, rob: Robot, drive: Drive | None, steer:
     return dataclasses.replace(traj, **changes) if changes else traj
 
 
-def _extend(rows: np.ndarray) -> np.ndarray:
-    """(N, c) held values -> (N+1, c), the last row repeated (the Trajectory's convention)."""
-    out = np.empty((len(rows) + 1, rows.shape[1]))
-    out[:-1] = rows
-    out[-1] = rows[-1]
+# --------------------------------------------------------------------------------------
+# batches
+
+
+def _simulate_batch(batch: RobotBatch, inp: Input, duration: float | None, dt: float, eta0: np.ndarray,
+                    integrator: str | None) -> Trajectory:
+    """B robots at once: one array operation per stage, never a loop over members, except for
+    layouts whose wheels turn (steered wheels, castors) and schedules with twist segments,
+    whose per-step systems differ member by member; those run member by member."""
+    arrays = batch.arrays()
+    per_member = arrays.steered.any() or arrays.castor.any() or (
+        isinstance(inp, SegmentSchedule) and any(seg.twist is not None for seg in inp.segments))
+    if per_member:
+        return _stack([_simulate_one(batch[i], _member_input(inp, i, len(batch)), duration, dt, eta0[i], integrator)
+                       for i in range(len(batch))])
+    kin = Kinematics.of(batch)
+    size, n = len(batch), len(kin.wheels)
+    layout = Kinematics.of(batch.robot)
+    inp_w: WheelSpeeds | Twists
+    if isinstance(inp, (SegmentSchedule, TableSchedule)):
+        plan = resolve(inp, layout, dt, _steps_of(inp, duration, dt), 0.0)
+        inp_w = WheelSpeeds(plan.omega)
+        linear = plan.mode == "linear"
+    else:
+        inp_w, linear = inp, False
+    steps = _steps_of(inp_w, duration, dt)
+    if isinstance(inp_w, WheelSpeeds):
+        kin.require_driven()
+        w = inp_w.omega
+        if w.shape[-1] != n or (w.ndim == 3 and len(w) != size):
+            raise OptionError(f"expected wheel speeds of shape ({n},), (N, {n}) or ({size}, N, {n}), got {w.shape}",
+                              source="omega")
+        if w.ndim == 2:
+            w = np.broadcast_to(w, (size,) + w.shape)
+        omega = np.broadcast_to(w, (size, n)) if w.ndim == 1 else w
+        twist = apply(kin.W, omega)
+    else:
+        z = inp_w.twist
+        if z.ndim == 3 and len(z) != size:
+            raise OptionError(f"expected twists of shape (3,), (N, 3) or ({size}, N, 3), got {z.shape}", source="twist")
+        twist = np.broadcast_to(z, (size,) + z.shape) if z.ndim < 3 else z
+        try:
+            omega = kin.inverse(twist)
+        except WheelsimError as exc:
+            raise exc.where("twist") from None
+    method = integrator or ("rk4" if linear else "exact")
+    if omega.ndim == 2:  # constant inputs
+        n_steps = int(steps) if steps is not None else step_count(DEFAULT_DURATION, dt)
+        total = DEFAULT_DURATION if duration is None else float(duration)
+        t = grid_times(n_steps, total)
+        pose = arc(twist, t, eta0) if method == "exact" else integrate_constant(twist, n_steps, dt, eta0, method)
+        omega_rows = np.broadcast_to(omega[:, None, :], (size, n_steps + 1, n))
+        twist_rows = np.broadcast_to(twist[:, None, :], (size, n_steps + 1, 3))
+    else:
+        n_steps = omega.shape[1] - (1 if linear else 0)
+        if duration is not None and step_count(duration, dt) != n_steps:
+            raise OptionError(f"{n_steps} rows of per-step inputs at dt {dt:g} s last {n_steps * dt:g} s, "
+                              f"not duration {duration:g} s", source="duration", hint="omit duration, or give one row per step")
+        total = float(duration) if duration is not None else \
+            inp.duration if isinstance(inp, (SegmentSchedule, TableSchedule)) else n_steps * dt
+        t = grid_times(n_steps, total)
+        pose = integrate(twist, dt, eta0, method, interp="linear" if linear else "hold")
+        omega_rows = omega if linear else _extend_batch(omega)
+        twist_rows = twist if linear else _extend_batch(twist)
+    return _trajectory(batch.robot.name, kin, t, pose, twist_rows, omega_rows, method, "linear" if linear else "hold")
+
+
+def _extend_batch(rows: np.ndarray) -> np.ndarray:
+    """(B, N, c) held values -> (B, N+1, c), the last row repeated."""
+    out = np.empty((rows.shape[0], rows.shape[1] + 1, rows.shape[2]))
+    out[:, :-1] = rows
+    out[:, -1] = rows[:, -1]
     return out
 
 
-def _per_step_omega(rob: Robot, kin: Kinematics, omega: np.ndarray, duration: float | None, dt: float,
-                    eta0: np.ndarray, integrator: str | None) -> Trajectory:
-    """The hot path for (N, n) wheel speeds: twists computed straight into the output array."""
-    n = len(kin.wheels)
-    if omega.ndim != 2 or omega.shape[1] != n or len(omega) < 1:
-        raise OptionError(f"expected (N, {n}) wheel speeds (one row per step, one column per driven wheel: "
-                          f"{', '.join(kin.wheels)}), got shape {omega.shape}", source="omega")
-    # one sum is far cheaper than an (N, n) mask; only a non-finite sum needs the full check
-    if not np.isfinite(omega.sum()) and not np.all(np.isfinite(omega)):
-        raise OptionError("wheel speeds must be finite", source="omega")
-    steps = len(omega)
-    total = _per_step_duration(steps, duration, dt)
-    method = integrator or "exact"
-    omega_out = np.empty((steps + 1, n))
-    twist = np.empty((steps + 1, 3))
-    slip = np.empty((steps + 1, n)) if _fights(kin) else None
-    Wt = np.ascontiguousarray(kin.W.T)
-    # slip = omega - M W omega = (I - M W) omega: one product with the projection onto the
-    # fighting directions instead of two products and a difference
-    Pt = np.ascontiguousarray((np.eye(n) - kin.M @ kin.W).T)
-    # block by block, so each block of speeds is read from memory once and stays in cache
-    # while its twist and slip are made
-    for k0 in range(0, steps, CHUNK):
-        k1 = min(k0 + CHUNK, steps)
-        w = omega[k0:k1]
-        omega_out[k0:k1] = w
-        np.matmul(w, Wt, out=twist[k0:k1])
-        if slip is not None:
-            np.matmul(w, Pt, out=slip[k0:k1])
-    omega_out[-1], twist[-1] = omega_out[-2], twist[-2]
-    if slip is not None:
-        slip[-1] = slip[-2]
-    pose = integrate(twist[:-1], dt, eta0, method)
-    return _trajectory(rob, kin, grid_times(steps, total), pose, twist, omega_out, method, "hold", slip)
+def _member_input(inp: Input, i: int, size: int) -> Input:
+    """Member i's share of an input given per member ((B, N, ...) arrays), else the input itself."""
+    if isinstance(inp, WheelSpeeds) and inp.omega.ndim == 3:
+        return WheelSpeeds(inp.omega[i], inp.steer)
+    if isinstance(inp, Twists) and inp.twist.ndim == 3:
+        return Twists(inp.twist[i])
+    return inp
 
 
-def _trajectory(rob: Robot, kin: Kinematics, t: np.ndarray, pose: np.ndarray, twist: np.ndarray,
-                omega: np.ndarray, method: str, mode: str, slip: np.ndarray | None = None) -> Trajectory:
-    if slip is None and _fights(kin):
-        # slip = omega - M zeta, written into one buffer (no (N+1, n) temporary)
-        slip = np.empty_like(omega)
-        np.matmul(twist, kin.M.T, out=slip)
-        np.subtract(omega, slip, out=slip)
-    side = None
-    if len(kin.S):
-        side = np.empty((len(t), len(kin.S)))
-        np.matmul(twist, kin.S.T, out=side)
-    return Trajectory(rob.name, tuple(str(w) for w in kin.wheels), t, pose, twist, omega, slip,
-                      tuple(str(w) for w in kin.sliding_wheels), side,
-                      integrator=method, interp="linear" if mode == "linear" else "hold")
+def _stack(members: list[Trajectory]) -> Trajectory:
+    """Member trajectories of one layout and grid -> one batched Trajectory."""
+    first = members[0]
+    arrays: dict[str, Any] = {}
+    for field in ("pose", "twist", "omega", "slip", "side_slip", "steer", "swivel"):
+        value = getattr(first, field)
+        arrays[field] = None if value is None else np.stack([getattr(m, field) for m in members])
+    return dataclasses.replace(first, **arrays)

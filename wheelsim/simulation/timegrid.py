@@ -17,32 +17,40 @@ GRID_TOL = 1e-9
 """duration / dt must be within this (relative) of a whole number."""
 
 
+def _seconds(name: str, value: object) -> float:
+    if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
+        raise OptionError(f"must be a number of seconds, got {value!r}", source=name)
+    if not math.isfinite(value) or value <= 0:
+        raise OptionError(f"must be a positive number of seconds, got {value!r}", source=name)
+    return float(value)
+
+
+def check_dt(dt: object) -> float:
+    """dt as a positive finite number of seconds, or an OptionError naming ``dt``."""
+    return _seconds("dt", dt)
+
+
 def step_count(duration: float, dt: float) -> int:
     """N = duration / dt, refusing what is not a positive whole number of steps.
 
-    Raises OptionError for non-finite or non-positive values, a ratio that is not a whole
-    number to 1e-9 relative, or more than :data:`MAX_STEPS` steps (before anything is
-    allocated, saying how many steps were asked for).
+    Raises OptionError (naming ``duration`` or ``dt``) for non-finite or non-positive values,
+    a ratio that is not a whole number to 1e-9 relative, or more than :data:`MAX_STEPS`
+    steps (before anything is allocated, saying how many steps were asked for).
     """
-    for name, value in (("--duration", duration), ("--dt", dt)):
-        if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
-            raise OptionError(f"must be a number of seconds, got {value!r}", source=name)
-        if not math.isfinite(value) or value <= 0:
-            raise OptionError(f"must be a positive number of seconds, got {value!r}", source=name)
-    ratio = float(duration) / float(dt)
+    total, step = _seconds("duration", duration), check_dt(dt)
+    ratio = total / step
     if not math.isfinite(ratio):
-        raise OptionError(f"duration {duration:g} s / dt {dt:g} s overflows", source="--dt")
+        raise OptionError(f"duration {total:g} s / dt {step:g} s overflows", source="dt")
     steps = round(ratio)
     if steps > MAX_STEPS:
         raise OptionError(
-            f"duration {duration:g} s at dt {dt:g} s asks for {steps:,} steps; at most {MAX_STEPS:,} are allowed",
-            source="--dt", hint="use a larger --dt or a shorter --duration")
+            f"duration {total:g} s at dt {step:g} s asks for {steps:,} steps; at most {MAX_STEPS:,} are allowed",
+            source="dt", hint="use a larger dt or a shorter duration")
     if steps < 1 or abs(ratio - steps) > GRID_TOL * ratio:
         near = max(1, steps)
         raise OptionError(
-            f"duration {duration:g} s is not a whole number of steps of dt {dt:g} s ({ratio:.6g} steps)",
-            source="--dt", hint=f"e.g. --dt {float(duration) / near:.6g} ({near} steps) "
-                                f"or --duration {near * float(dt):.6g}")
+            f"duration {total:g} s is not a whole number of steps of dt {step:g} s ({ratio:.6g} steps)",
+            source="dt", hint=f"e.g. dt={total / near:.6g} ({near} steps) or duration={near * step:.6g}")
     return steps
 
 

@@ -9,16 +9,18 @@ rad/s, one column per driven wheel in file order. Row k is the state at t_k. For
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+
+from ..errors import OptionError
 
 BASE_COLUMNS = ("t", "x", "y", "psi", "u", "v", "r")
 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A simulated run.
+    """A simulated run (of one robot, or of a RobotBatch: then every array but t has a leading B).
 
     Attributes:
         robot: robot name.
@@ -56,6 +58,24 @@ class Trajectory:
     interp: str = "hold"
 
     @property
+    def batch_size(self) -> int | None:
+        """B for the run of a RobotBatch (pose (B, N+1, 3)), None for a single robot."""
+        return int(self.pose.shape[0]) if self.pose.ndim == 3 else None
+
+    def member(self, i: int) -> Trajectory:
+        """The single-robot Trajectory of member i of a batched run."""
+        if self.batch_size is None:
+            raise OptionError("this trajectory is of one robot, not a batch", source="index")
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not -self.batch_size <= i < self.batch_size:
+            raise OptionError(f"member {i!r} of a batch of {self.batch_size}", source="index")
+        def pick(a: np.ndarray | None) -> np.ndarray | None:
+            return None if a is None else np.ascontiguousarray(a[i])
+
+        return replace(self, pose=np.ascontiguousarray(self.pose[i]), twist=np.ascontiguousarray(self.twist[i]),
+                       omega=np.ascontiguousarray(self.omega[i]), slip=pick(self.slip), side_slip=pick(self.side_slip),
+                       steer=pick(self.steer), swivel=pick(self.swivel))
+
+    @property
     def steps(self) -> int:
         """N, the number of integration steps."""
         return len(self.t) - 1
@@ -66,8 +86,8 @@ class Trajectory:
 
     @property
     def final_pose(self) -> np.ndarray:
-        """(3,) x m, y m, psi rad at t_N."""
-        return self.pose[-1].copy()
+        """(3,) x m, y m, psi rad at t_N ((B, 3) for a batch)."""
+        return self.pose[..., -1, :].copy()
 
     @property
     def distance(self) -> float:

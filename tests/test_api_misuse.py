@@ -1,0 +1,82 @@
+"""Misuse of the Python API gets the project's own error, in the API's words (never a flag
+name like --dt, never a raw numpy ValueError/TypeError/AttributeError)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import wheelsim
+from wheelsim import Kinematics, WheelsimError, simulate
+from wheelsim.simulation.integrate import integrate
+
+R = wheelsim.parse_robot("""\
+name: m
+wheels:
+  - {name: a, a: 0.3, dx: 0.3,  dy: 0.2,  phi: 45}
+  - {name: b, a: 0.3, dx: -0.3, dy: 0.2,  phi: -45}
+  - {name: c, a: 0.3, dx: -0.3, dy: -0.2, phi: 45}
+  - {name: d, a: 0.3, dx: 0.3,  dy: -0.2, phi: -45}
+""")
+CAR = wheelsim.load_robot("robots/car.yaml")
+ONES = [1.0, 1.0, 1.0, 1.0]
+
+CASES = [
+    ("ragged omega", lambda: simulate(R, omega=[[1, 1, 1, 1], [1, 1]]), "omega"),
+    ("string omega", lambda: simulate(R, omega="1,1,1,1"), "omega"),
+    ("complex omega", lambda: simulate(R, omega=np.array([1j, 1, 1, 1])), "omega"),
+    ("dict omega", lambda: simulate(R, omega={"a": 1}), "omega"),
+    ("scalar omega", lambda: simulate(R, omega=1.0), "omega"),
+    ("nan omega", lambda: simulate(R, omega=[np.nan, 1, 1, 1]), "omega"),
+    ("wrong count", lambda: simulate(R, omega=[1, 1]), "omega"),
+    ("4-d omega", lambda: simulate(R, omega=np.ones((1, 1, 1, 4))), "omega"),
+    ("dt None", lambda: simulate(R, omega=ONES, dt=None), "dt"),
+    ("dt string", lambda: simulate(R, omega=ONES, dt="0.1"), "dt"),
+    ("dt negative", lambda: simulate(R, omega=ONES, dt=-0.1), "dt"),
+    ("dt off grid", lambda: simulate(R, omega=ONES, dt=0.3), "dt"),
+    ("duration True", lambda: simulate(R, omega=ONES, duration=True), "duration"),
+    ("duration nan", lambda: simulate(R, omega=ONES, duration=float("nan")), "duration"),
+    ("per-step duration mismatch", lambda: simulate(R, omega=np.ones((5, 4)), duration=1.0), "duration"),
+    ("two inputs", lambda: simulate(R, omega=ONES, twist=[0, 0, 0]), "twist"),
+    ("no input", lambda: simulate(R), "omega"),
+    ("schedule 5", lambda: simulate(R, schedule=5), "schedule"),
+    ("schedule missing", lambda: simulate(R, schedule="/nonexistent.yaml"), "/nonexistent.yaml"),
+    ("inputs list", lambda: simulate(R, [1, 1, 1, 1]), "inputs"),
+    ("robot None", lambda: simulate(None, omega=ONES), "robot"),
+    ("robot int", lambda: simulate(3, omega=ONES), "robot"),
+    ("integrator", lambda: simulate(R, omega=ONES, integrator="verlet"), "integrator"),
+    ("interp without csv", lambda: simulate(R, omega=ONES, interp="linear"), "interp"),
+    ("interp unknown", lambda: simulate(R, omega=ONES, interp="cubic"), "interp"),
+    ("initial short", lambda: simulate(R, omega=ONES, initial=(0, 0)), "initial"),
+    ("initial string", lambda: simulate(R, omega=ONES, initial="0,0,0"), "initial"),
+    ("initial inf", lambda: simulate(R, omega=ONES, initial=(0, np.inf, 0)), "initial"),
+    ("steer without steered wheels", lambda: simulate(R, omega=ONES, steer=[0.1]), "steer"),
+    ("steer with twist", lambda: simulate(CAR, twist=[0.1, 0, 0], steer=[0.1, 0.1]), "steer"),
+    ("steer rows mismatch", lambda: simulate(CAR, omega=np.ones((5, 2)), steer=np.zeros((4, 2))), "steer"),
+    ("steer count", lambda: simulate(CAR, omega=np.ones(2), steer=[0.1, 0.2, 0.3]), "steer"),
+    ("twist impossible", lambda: simulate(wheelsim.load_robot("robots/differential.yaml"), twist=[0, 1, 0]), "twist"),
+    ("twist wrong shape", lambda: simulate(R, twist=[1, 2]), "twist"),
+    ("overflow", lambda: simulate(R, omega=[1e308, 1e308, -1e308, 1e308]), "omega"),
+    ("load_robot None", lambda: wheelsim.load_robot(None), None),
+    ("load_robot int", lambda: wheelsim.load_robot(5), None),
+    ("forward wrong shape", lambda: Kinematics.of(R).forward([1, 2]), "omega"),
+    ("forward nan", lambda: Kinematics.of(R).forward([np.nan, 1, 1, 1]), "omega"),
+    ("forward string", lambda: Kinematics.of(R).forward("x"), "omega"),
+    ("inverse wrong shape", lambda: Kinematics.of(R).inverse([1, 2]), "twist"),
+    ("inverse nan", lambda: Kinematics.of(R).inverse([np.nan, 0, 0]), "twist"),
+    ("integrate bad dt", lambda: integrate(np.zeros((3, 3)), 0.0), "dt"),
+    ("integrate bad shape", lambda: integrate(np.zeros((3, 2)), 0.1), "twists"),
+    ("integrate bad method", lambda: integrate(np.zeros((3, 3)), 0.1, method="x"), "method"),
+    ("batch of non-robots", lambda: wheelsim.RobotBatch.stack([1, 2]), "robots"),
+    ("batch of nothing", lambda: wheelsim.RobotBatch.stack([]), "robots"),
+]
+
+
+@pytest.mark.parametrize("what, call, source", CASES, ids=[c[0] for c in CASES])
+def test_misuse_raises_the_projects_error_in_api_words(what, call, source) -> None:
+    with pytest.raises(WheelsimError) as info:
+        call()
+    err = info.value
+    assert "--" not in str(err), str(err)          # no flag names in the library's words
+    if source is not None:
+        assert err.source == source, (err.source, str(err))
+    assert err.message and len(str(err).splitlines()) == 1

@@ -1,0 +1,67 @@
+"""The SE(2) step: where a held body twist takes a pose in time t (pure numpy).
+
+Written with the heading at mid-step, psi_m = psi + r t / 2, a constant body twist
+(u, v, r) moves the body origin by ``t sinc(r t / 2) R(psi_m) (u, v)`` in the ground frame
+and turns it by r t. That is the exponential of the twist (a circular arc, a line when
+r = 0), the form DESIGN's ``(sin th / th, (1 - cos th) / th)`` takes rotated by half a step:
+no cancelling ``1 - cos`` and no special case at r = 0 beyond sinc's own. The exact
+integrator, the closed-form arc and the world-frame schedule segments all use it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SINC_POLY_LIMIT = 0.25
+"""|h| up to which sinc(h) is the Taylor polynomial below (next term < 1e-20)."""
+# sin(h)/h = sum_k (-1)^k h^(2k) / (2k+1)!, in Horner form in z = h^2, highest first.
+_SINC_COEFFS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
+
+
+def sinc(h: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """sin(h) / h elementwise (1 at h = 0), to the last bit. ``h`` in radians, any shape."""
+    h = np.asarray(h, dtype=float)
+    if out is None:
+        out = np.empty_like(h)
+    if h.size and float(np.max(np.abs(h))) <= SINC_POLY_LIMIT:
+        z = np.multiply(h, h)
+        out.fill(_SINC_COEFFS[0])
+        for coeff in _SINC_COEFFS[1:]:
+            out *= z
+            out += coeff
+        return out
+    np.sin(h, out=out)
+    zero = h == 0
+    np.divide(out, h, out=out, where=~zero)
+    out[zero] = 1.0
+    return out
+
+
+def step_scale(r: np.ndarray, t: np.ndarray | float) -> np.ndarray:
+    """t sinc(r t / 2): the length factor of the chord of a held twist's arc, s (any shape)."""
+    half = np.multiply(r, 0.5 * np.asarray(t, dtype=float))
+    return sinc(half) * t
+
+
+def ground_velocity_to_body(world: np.ndarray, heading: float, steps: int, dt: float) -> np.ndarray:
+    """Held body twists (steps, 3) whose exact steps move along a ground-frame twist's line.
+
+    ``world`` = (xdot m/s, ydot m/s, r rad/s) in the ground frame, ``heading`` (rad) at the
+    first step's start. Each step's chord must be dt (xdot, ydot): inverting the SE(2) step,
+    (u, v) = R(-psi_m) (xdot, ydot) / sinc(r dt / 2) with psi_m the step's mid heading.
+    """
+    xd, yd, r = (float(c) for c in world)
+    scale = float(sinc(np.array(0.5 * r * dt)))
+    mid = np.arange(steps, dtype=float)
+    mid *= r * dt
+    mid += heading + 0.5 * r * dt
+    c, s = np.cos(mid), np.sin(mid)
+    out = np.empty((steps, 3))
+    np.multiply(c, xd / scale, out=out[:, 0])
+    out[:, 0] += s * (yd / scale)
+    np.multiply(c, yd / scale, out=out[:, 1])
+    out[:, 1] -= s * (xd / scale)
+    out[:, 2] = r
+    return out
