@@ -19,10 +19,10 @@ import time
 from pathlib import Path
 
 import pytest
-
-from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
 from wheelsim.errors import OutputError
 from wheelsim.output.atomic import TEMP_PREFIX, atomic_file
+
+from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
 
 HAS_RUN = (ROOT / "wheelsim" / "cli" / "run_command.py").exists()
 HAS_ANIMATE = (ROOT / "wheelsim" / "cli" / "picture_commands.py").exists()
@@ -42,8 +42,19 @@ def _default_sigint() -> None:  # a child of a shell's background job may inheri
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def interrupt_while_writing(args: list[str], directory: Path, sig: int, timeout: float = 60) -> subprocess.CompletedProcess:
-    """Start ``wheelsim ARGS``, wait until a temporary file in ``directory`` has data, send ``sig``."""
+def _gif_under_way(temporaries: list[Path]) -> bool:
+    """A run's PNG is complete in its set's temporary file and a GIF's temporary has data."""
+    sizes = {p.name: p.stat().st_size for p in temporaries if p.exists()}
+    return any(n.endswith(".tmp.png") and s for n, s in sizes.items()) and \
+        any(n.endswith(".tmp") and s for n, s in sizes.items())
+
+
+def interrupt_while_writing(args: list[str], directory: Path, sig: int, timeout: float = 60,
+                            gif_only: bool = False) -> subprocess.CompletedProcess:
+    """Start ``wheelsim ARGS``, wait until a temporary file in ``directory`` has data, send ``sig``.
+
+    With ``gif_only``: wait until the run's CSV and PNG are complete and its GIF is being written.
+    """
     command = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "wheelsim"]
     proc = subprocess.Popen(command + args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=_default_sigint)
@@ -53,8 +64,12 @@ def interrupt_while_writing(args: list[str], directory: Path, sig: int, timeout:
             if proc.poll() is not None:
                 out, err = proc.communicate()
                 pytest.fail(f"wheelsim finished (exit {proc.returncode}) before it could be interrupted: {err}")
-            if any(p.stat().st_size > 0 for p in _temporaries(directory) if p.exists()):
-                break
+            try:
+                temporaries = _temporaries(directory) if directory.exists() else []
+                if _gif_under_way(temporaries) if gif_only else any(p.stat().st_size > 0 for p in temporaries):
+                    break
+            except FileNotFoundError:  # renamed while we looked
+                pass
             if time.monotonic() > deadline:
                 pytest.fail("no temporary file appeared")
             time.sleep(0.005)
@@ -208,10 +223,25 @@ def test_atomic_file_writes_into_a_pipe_without_replacing_it(tmp_path: Path) -> 
     assert _temporaries(tmp_path) == []
 
 
-def test_atomic_file_keeps_a_symlink(tmp_path: Path) -> None:
+def test_atomic_file_replaces_a_symlink_not_its_target(tmp_path: Path) -> None:
+    """A link planted at an output path is replaced by the new file; what it points at is
+    left as it was, mode included (issue 10, defect 4)."""
     (tmp_path / "real.csv").write_bytes(BEFORE)
+    os.chmod(tmp_path / "real.csv", 0o600)
     (tmp_path / "link.csv").symlink_to(tmp_path / "real.csv")
     with atomic_file(str(tmp_path / "link.csv"), "w") as f:
         f.write("new\n")
-    assert (tmp_path / "link.csv").is_symlink()
-    assert (tmp_path / "real.csv").read_text() == "new\n"
+    assert not (tmp_path / "link.csv").is_symlink()
+    assert (tmp_path / "link.csv").read_text() == "new\n"
+    assert (tmp_path / "real.csv").read_bytes() == BEFORE
+    assert stat.S_IMODE((tmp_path / "real.csv").stat().st_mode) == 0o600
+    assert stat.S_IMODE((tmp_path / "link.csv").stat().st_mode) == 0o600, "not wider than the file the link showed"
+
+
+def test_atomic_file_does_not_widen_a_replaced_files_mode(tmp_path: Path) -> None:
+    target = tmp_path / "private.csv"
+    target.write_bytes(BEFORE)
+    os.chmod(target, 0o600)
+    with atomic_file(str(target), "w") as f:
+        f.write("new\n")
+    assert stat.S_IMODE(target.stat().st_mode) == 0o600

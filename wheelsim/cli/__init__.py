@@ -26,6 +26,7 @@ app = typer.Typer(
 
 from . import (
     bridge_commands,  # noqa: E402,F401  (export, import)
+    common,  # noqa: E402
     follow_command,  # noqa: E402,F401  (registers follow)
     odometry_commands,  # noqa: E402,F401  (odometry, drift, umbmark, calibrate)
     picture_commands,  # noqa: E402,F401
@@ -33,25 +34,51 @@ from . import (
     run_command,  # noqa: E402,F401
 )
 
+INTERRUPTS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+"""Signals that stop a command cleanly: temporary files removed, a line on stderr, exit 128 + signal."""
+
+
+class Interrupted(BaseException):
+    """Raised by the signal handler. Not a KeyboardInterrupt, so typer/click do not turn it
+    into their own exit, and not an Exception, so no ``except Exception`` swallows it."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
 
 def _interrupted(signum: int, frame: object) -> None:
-    # Ctrl-C and SIGTERM unwind as KeyboardInterrupt, so atomic writers remove their
-    # temporary files; typer then exits 130.
-    print(f"wheelsim: interrupted ({signal.Signals(signum).name}); no output file was left half-written",
-          file=sys.stderr)
-    raise KeyboardInterrupt
+    # Unwinding removes every temporary file (atomic_file, OutputSet); main() then says so.
+    raise Interrupted(signum)
+
+
+def _say(text: str) -> None:
+    try:  # after SIGHUP the terminal may be gone
+        print(text, file=sys.stderr)
+    except OSError:
+        pass
 
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``wheelsim`` script and ``python -m wheelsim``.
 
     A WheelsimError is printed as one line, exit 1; usage errors are typer's (exit 2);
-    Ctrl-C and SIGTERM say so on stderr and exit 130.
+    SIGINT, SIGTERM and SIGHUP say on stderr what was and was not written and exit
+    128 + the signal's number (130, 143, 129).
     """
-    signal.signal(signal.SIGINT, _interrupted)
-    signal.signal(signal.SIGTERM, _interrupted)
+    for sig in INTERRUPTS:
+        signal.signal(sig, _interrupted)
+    common.WRITTEN.clear()
     try:
         app(args=argv, prog_name="wheelsim")
     except WheelsimError as exc:
         print(f"wheelsim: error: {in_cli_words(exc)}", file=sys.stderr)
         sys.exit(1)
+    except (Interrupted, KeyboardInterrupt) as exc:
+        signum = exc.signum if isinstance(exc, Interrupted) else signal.SIGINT
+        name = signal.Signals(signum).name
+        if common.WRITTEN:
+            _say(f"wheelsim: interrupted ({name}) after writing {', '.join(common.WRITTEN)}")
+        else:
+            _say(f"wheelsim: interrupted ({name}); nothing was written, the previous files are unchanged")
+        sys.exit(128 + signum)

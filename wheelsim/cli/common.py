@@ -12,6 +12,9 @@ import numpy as np
 
 from ..errors import OptionError, WheelsimError
 
+WRITTEN: list[str] = []
+"""Files this command has put in place so far, so an interruption can say what was written."""
+
 
 def parse_floats(text: str, option: str, count: int | None = None, what: str = "values") -> np.ndarray:
     """``"1.5,-1.5"`` -> array; refuses non-numbers, non-finite values and a wrong count."""

@@ -16,11 +16,13 @@ from typing import TYPE_CHECKING, Annotated, Optional
 import typer
 
 from ..errors import OptionError
-from . import app
-from .common import echo
+from ..output.outputset import OutputSet
+from . import app, progress
+from .common import WRITTEN, echo, warn
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..pictures.animate import GifInfo
+    from ..simulation.trajectory import Trajectory
 
 CsvArg = Annotated[str, typer.Argument(metavar="CSV", help="A run's CSV, as written by 'wheelsim run'.", show_default=False)]
 RobotOpt = Annotated[str, typer.Option("--robot", "-r", metavar="ROBOT",
@@ -47,18 +49,18 @@ def default_path(csv: str, ext: str) -> str:
 
 def gif_progress(label: str = "GIF") -> Optional[Callable[[int, int], None]]:
     """A write_gif progress callback drawing a bar on stderr, or None when stderr is not a terminal."""
-    if not sys.stderr.isatty():
-        return None
-    width = 30
+    return progress.bar(label, "frames")
 
-    def show(done: int, total: int) -> None:
-        filled = width * done // max(total, 1)
-        sys.stderr.write(f"\r{label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total} frames")
-        if done >= total:
-            sys.stderr.write("\r" + " " * (width + len(label) + 30) + "\r")  # leave the line clean
-        sys.stderr.flush()
 
-    return show
+def fps_warning(fps: float | None, traj: Trajectory) -> None:
+    """Warn when --fps asks for more frames per second than the run has rows: the GIF
+    cannot show a frame between two rows, so the extra frame rate would be ignored."""
+    if fps is None or traj.steps < 1 or traj.duration <= 0:
+        return
+    rate = traj.steps / traj.duration
+    if fps > rate * (1 + 1e-9):
+        warn(f"--fps {fps:g} is more than the run's {rate:.4g} rows per second; the GIF has at most one frame "
+             f"per row, so it plays at {rate:.4g} frames per second (a smaller --dt gives more rows)")
 
 
 def announce_gif(info: GifInfo) -> None:
@@ -98,8 +100,12 @@ def plot_command(
     path = png or default_path(csv, ".png")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
+    outs = OutputSet({"png": path}, {"CSV": csv, "robot file": robot})
     traj, bot = _load(csv, robot)
-    write_png(traj, bot, path, size=dims)
+    with outs:
+        with progress.phase("PNG"):
+            write_png(traj, bot, outs.temp("png"), size=dims)
+        WRITTEN.extend(outs.commit().values())
     echo(path)
 
 
@@ -120,7 +126,7 @@ def animate_command(
     Frame delays add up to the run's duration (real time). A progress bar shows on stderr
     when it is a terminal.
 
-    Example: wheelsim animate out/mecanum.csv --robot robots/mecanum.yaml --fps 25
+    Example: wheelsim animate out/mecanum.csv --robot robots/mecanum.yaml --fps 5
     """
     from ..pictures.animate import write_gif
     from ..pictures.plot import check_size
@@ -128,7 +134,12 @@ def animate_command(
     path = gif or default_path(csv, ".gif")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
+    outs = OutputSet({"gif": path}, {"CSV": csv, "robot file": robot})
     traj, bot = _load(csv, robot)
-    info = write_gif(traj, bot, path, fps=fps, max_frames=max_frames, size=dims, progress=gif_progress())
+    fps_warning(fps, traj)
+    with outs:
+        info = write_gif(traj, bot, outs.temp("gif"), fps=fps, max_frames=max_frames, size=dims,
+                         progress=gif_progress())
+        WRITTEN.extend(outs.commit().values())
     announce_gif(info)
     echo(path)

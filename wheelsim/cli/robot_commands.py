@@ -15,8 +15,9 @@ from ..kinematics.limits import Limits, desaturate, extent, steer_excess, turnin
 from ..kinematics.steering import steered_kinematics
 from ..model.robot import WheelKind
 from ..model.robotfile import load_robot
+from ..output.outputset import OutputSet
 from . import app, report
-from .common import echo, echo_json, parse_floats, warn
+from .common import WRITTEN, echo, echo_json, parse_floats, warn
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/mecanum.yaml.", show_default=False)]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of text.")]
@@ -136,6 +137,12 @@ def info(
     rob = load_robot(robot)
     kin = Kinematics.of(rob)
     lim = Limits.of(rob)
+    targets = {} if not png else {"png": png}
+    if png and lim.speed_limited:
+        from ..pictures.achievable import limits_png_path
+
+        targets["limits PNG"] = limits_png_path(png)
+    outs = OutputSet(targets, {"robot file": robot})  # checked before anything is drawn
     ext = radius = ts = None
     if lim.speed_limited:
         ts = twist_set(rob, kin)
@@ -144,12 +151,15 @@ def info(
     if png:
         from ..pictures.plot import write_layout_png
 
-        write_layout_png(rob, png)
-        if ts is not None and ext is not None:
-            from ..pictures.achievable import limits_png_path, write_limits_png
+        with outs:
+            write_layout_png(rob, outs.temp("png"))
+            if ts is not None and ext is not None:
+                from ..pictures.achievable import write_limits_png
 
-            write_limits_png(rob, ts, ext, limits_png_path(png), length=kin.length)
-            print(f"wheelsim: note: achievable twists drawn to {limits_png_path(png)}", file=sys.stderr)
+                write_limits_png(rob, ts, ext, outs.temp("limits PNG"), length=kin.length)
+            WRITTEN.extend(outs.commit().values())
+        if "limits PNG" in targets:
+            print(f"wheelsim: note: achievable twists drawn to {targets['limits PNG']}", file=sys.stderr)
     an = analyze(kin)
     if json_out:
         doc = report.info_dict(rob, kin, an)

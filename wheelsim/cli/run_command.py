@@ -20,9 +20,9 @@ from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
-from ..output.atomic import check_target, prepare_dir
-from . import app, report
-from .common import echo, echo_json, parse_floats, warn
+from ..output.outputset import OutputSet
+from . import app, progress, report
+from .common import WRITTEN, echo, echo_json, parse_floats, warn
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
     from ..simulation.trajectory import Trajectory
@@ -77,6 +77,9 @@ def run(
         "--png", metavar="PATH", help="PNG path [default: OUT/<robot name>.png].", show_default=False)] = None,
     gif: Annotated[str | None, typer.Option(
         "--gif", metavar="PATH", help="GIF path [default: OUT/<robot name>.gif].", show_default=False)] = None,
+    every: Annotated[int, typer.Option("--every", metavar="K", help="Write every K-th time step to the CSV "
+                                       "(the last step always); the pictures use every step.")] = 1,
+    no_csv: Annotated[bool, typer.Option("--no-csv", help="Do not write the CSV.")] = False,
     no_png: Annotated[bool, typer.Option("--no-png", help="Do not draw the PNG.")] = False,
     no_gif: Annotated[bool, typer.Option("--no-gif", help="Do not animate the GIF.")] = False,
     fps: Annotated[float | None, typer.Option(
@@ -88,6 +91,8 @@ def run(
 
     Poses are (x, y, psi) in the ground frame, twists (u, v, r) in the body frame; the CSV
     has one row per time step: t,x,y,psi,u,v,r,omega_<wheel>... (psi in radians there).
+    The files of a run are put in place together when all are complete: an interrupted or
+    failed run leaves the previous ones unchanged.
 
     Example: wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5
     """
@@ -121,20 +126,30 @@ def run(
     if _looks_like_radians(psi_given):
         warn(f"--initial psi is in degrees, and {psi_given:g} deg is a tiny angle; if you meant {psi_given:g} rad, "
              f"give {math.degrees(psi_given):.6g}")
-    outputs = plan_outputs(rob, out, csv, None if no_png else png or "", None if no_gif else gif or "",
-                           fps, max_frames)
-    traj = simulate(rob, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration, dt=dt,
-                    initial=pose0, integrator=integrator, interp=interp, steer=steer_v)
+    if every < 1:
+        raise OptionError(f"must be a whole number of steps, at least 1, got {every}", source="--every")
+    outputs = plan_outputs(rob, out, None if no_csv else csv or "", None if no_png else png or "",
+                           None if no_gif else gif or "", fps, max_frames, every=every)
+    outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "schedule": schedule})
+    with progress.phase("simulating"):
+        traj = simulate(rob, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration, dt=dt,
+                        initial=pose0, integrator=integrator, interp=interp, steer=steer_v)
+    source = "--omega" if omega is not None else "--twist" if twist is not None else str(schedule)
+    require_finite(traj, source)
     files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
-    for item in outputs:
-        item.write(traj, rob, item.path)
-        files[item.key] = item.path
+    with outs:
+        for item in outputs:
+            item.write(traj, rob, outs.temp(item.key))
+        files.update(outs.commit())
+    WRITTEN.extend(path for path in files.values() if path)
     if json_out:
         echo_json(summary_dict(traj, files))
     else:
         echo(summary_text(traj, files))
     for text in report.unit_warnings(rob) + run_warnings(kin, traj):
         warn(f"{robot}: {text}")
+    for text in speed_warnings(rob, traj, source):
+        warn(text)
 
 
 def _looks_like_radians(psi_deg: float) -> bool:
@@ -145,31 +160,36 @@ def _looks_like_radians(psi_deg: float) -> bool:
 
 
 def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: str | None,
-                 fps: float | None, max_frames: int) -> list[Output]:
-    """The files to write, their directories checked before anything is simulated.
+                 fps: float | None, max_frames: int, *, every: int = 1) -> list[Output]:
+    """The files to write, their options checked before anything is simulated.
 
-    ``png`` / ``gif``: None to skip, "" for the default path under ``out``.
+    ``csv`` / ``png`` / ``gif``: None to skip, "" for the default path under ``out``. The
+    paths themselves are checked by the :class:`OutputSet` the run writes them through.
     """
     def path(given: str | None, ext: str) -> str:
         return given if given else os.path.join(out, f"{rob.name}.{ext}")
 
     def write_gif(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.animate import write_gif as animate  # matplotlib only for runs that draw
-        from .picture_commands import announce_gif, gif_progress
+        from .picture_commands import announce_gif, fps_warning, gif_progress
 
+        fps_warning(fps, traj)
         announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress()))
 
     def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.plot import write_png as plot
 
-        plot(traj, robot, file)
+        with progress.phase("PNG"):
+            plot(traj, robot, file)
 
     def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..output.csvfile import write_csv as write
 
-        write(traj, file)
+        write(traj, file, every=every, progress=progress.bar("CSV", "rows"))
 
-    outputs = [Output("csv", path(csv, "csv"), write_csv)]
+    outputs = []
+    if csv is not None:
+        outputs.append(Output("csv", path(csv, "csv"), write_csv))
     if png is not None:
         outputs.append(Output("png", path(png, "png"), write_png))
     if gif is not None:
@@ -178,10 +198,37 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         from ..pictures.animate import check_frame_options  # no matplotlib: the module draws lazily
 
         check_frame_options(fps, max_frames)
-    for item in outputs:
-        check_target(item.path)
-        prepare_dir(os.path.dirname(item.path) or ".")
     return outputs
+
+
+def require_finite(traj: Trajectory, source: str) -> None:
+    """Refuse a run whose numbers overflowed (a pose of 1e308 m, a heading of inf): they
+    cannot be written to a CSV that reads back, nor drawn."""
+    for name in ("pose", "twist", "omega"):
+        values = getattr(traj, name)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            k = int(np.argmax(bad.any(axis=-1)))
+            raise OptionError(f"the run overflows: its {name} is not finite from t = {traj.t[k]:g} s on",
+                              source=source, hint="the speeds are too large for float64; check their units")
+
+
+FAST_WHEEL = 300.0
+"""rad/s (2865 rpm) above which a wheel speed is probably rpm, or degrees per second."""
+
+
+def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
+    """A wheel speed so high it was probably given in rpm (or deg/s) instead of rad/s."""
+    if not traj.omega.size:
+        return []
+    worst = np.max(np.abs(traj.omega), axis=0)
+    i = int(np.argmax(worst))
+    top = float(worst[i])
+    if top <= FAST_WHEEL:
+        return []
+    rpm = top * 30 / math.pi
+    return [f"{source}: wheel {traj.wheels[i]!r} turns at {top:.4g} rad/s ({rpm:.4g} rpm): wheel speeds are rad/s; "
+            f"if you meant {top:.4g} rpm, that is {top * math.pi / 30:.4g} rad/s"]
 
 
 def summary_dict(traj: Trajectory, files: dict[str, str | None]) -> dict[str, object]:

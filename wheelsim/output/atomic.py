@@ -1,20 +1,33 @@
 """Atomic output files: written to a temporary file beside the target, renamed into place.
 
-A run stopped half-way (an error, SIGINT, SIGTERM) leaves neither a partial file nor a
-temporary one, and an existing file is only ever replaced by a complete one.
+A write stopped half-way (an error, SIGINT, SIGTERM, SIGHUP) leaves neither a partial file
+nor a temporary one, and an existing file is only ever replaced by a complete one. The
+temporary file is named ``.wheelsim-<pid>-<token>.tmp`` so that one left by a killed
+process can be recognised and removed later (:func:`wheelsim.output.outputset.clean_stale`).
+Several files that must change together go through :class:`~wheelsim.output.outputset.OutputSet`.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
+import re
+import secrets
+import stat
 from collections.abc import Iterator
 from typing import IO, Any
 
 from ..errors import OutputError
 
 TEMP_PREFIX = ".wheelsim-"
+TEMP_NAME = re.compile(r"^\.wheelsim-(\d+)-[A-Za-z0-9_]+\.tmp(?:\.[A-Za-z0-9_]+)?$")
+"""The name of every temporary file wheelsim writes; group 1 is the pid of its writer."""
+
+
+def temp_name(pid: int | None = None, ext: str = "") -> str:
+    """A fresh temporary file name (no folder): ``.wheelsim-<pid>-<token>.tmp``, plus ``.ext`` if given."""
+    pid = os.getpid() if pid is None else pid
+    return f"{TEMP_PREFIX}{pid}-{secrets.token_hex(6)}.tmp" + (f".{ext}" if ext else "")
 
 
 def prepare_dir(path: str) -> None:
@@ -35,9 +48,30 @@ def _umask() -> int:
     return mask
 
 
+def new_mode(target: str) -> int:
+    """Permissions for a file about to replace ``target``: what a plain ``open()`` would give
+    (0666 less the umask), never wider than the file it replaces (followed through a symlink,
+    whose target shows what the user chose)."""
+    mode = 0o666 & ~_umask()
+    with contextlib.suppress(OSError):
+        st = os.stat(target)
+        if stat.S_ISREG(st.st_mode):
+            mode &= stat.S_IMODE(st.st_mode)
+    return mode
+
+
+def is_special(path: str) -> bool:
+    """Whether ``path`` exists and is a device, FIFO or socket (not a file, link or folder)."""
+    try:
+        mode = os.lstat(path).st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISLNK(mode) or stat.S_ISDIR(mode))
+
+
 def check_target(path: str) -> None:
     """Refuse an output path that is a directory, before any work is done."""
-    if os.path.isdir(path):
+    if os.path.isdir(path) and not os.path.islink(path):
         raise OutputError("is a directory, not a file name", source=path, hint="name the file, e.g. DIR/run.csv")
 
 
@@ -46,34 +80,43 @@ def atomic_file(path: str, mode: str = "w", **open_args: object) -> Iterator[IO[
     """Open a temporary file next to ``path``; on success rename it onto ``path``.
 
     On any exception (KeyboardInterrupt and SystemExit included) the temporary file is
-    removed and the target is left as it was. A symlink is written through (the link
-    stays, its target is replaced). An existing device or pipe (``/dev/null``, a FIFO)
-    is written into, never replaced: renaming over ``/dev/null`` would destroy it. A
-    failed write (disk full, I/O error) is an :class:`OutputError`.
+    removed and the target is left as it was. A symlink at ``path`` is replaced by the new
+    file (its target is left untouched). The new file's permissions are never wider than
+    those of the file it replaces. An existing device or pipe (``/dev/null``, a FIFO) is
+    written into, never replaced: renaming over ``/dev/null`` would destroy it. A failed
+    write (disk full, I/O error) is an :class:`OutputError`.
     """
-    target = os.path.realpath(path) if os.path.islink(path) else path
-    if os.path.isdir(target):
+    if os.path.isdir(path) and not os.path.islink(path):
         raise OutputError("is a directory", source=path)
-    if os.path.exists(target) and not os.path.isfile(target):
+    if is_special(path):
         with _write_errors(path):
-            with open(target, mode, **open_args) as stream:  # type: ignore[call-overload]
+            with open(path, mode, **open_args) as stream:  # type: ignore[call-overload]
                 yield stream
         return
-    directory = os.path.dirname(os.path.abspath(target))
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=".tmp", dir=directory)
-    except OSError as exc:
-        raise OutputError(f"cannot write here: {exc.strerror}", source=path) from None
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = _create_temp(directory, path)
     try:
         with _write_errors(path):
             with os.fdopen(fd, mode, **open_args) as f:  # type: ignore[call-overload]
                 yield f
-            os.chmod(tmp, 0o666 & ~_umask())
-            os.replace(tmp, target)
+            os.chmod(tmp, new_mode(path))
+            os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _create_temp(directory: str, path: str) -> tuple[int, str]:
+    for _ in range(100):
+        tmp = os.path.join(directory, temp_name())
+        try:
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600), tmp
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise OutputError(f"cannot write here: {exc.strerror}", source=path) from None
+    raise OutputError("cannot find a free temporary file name", source=path)  # pragma: no cover
 
 
 @contextlib.contextmanager

@@ -7,46 +7,65 @@ the file and line.
 
 from __future__ import annotations
 
+import functools
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
-from ..errors import OutputError, TrajectoryFileError
+from ..errors import OptionError, OutputError, TrajectoryFileError
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
-CSV_BLOCK = 1 << 14
-"""Rows formatted at a time: keeps the text of a block, not of the file, in memory."""
+CSV_BLOCK = 1 << 10
+"""Rows formatted at a time: the text of a block stays in the CPU cache (measured fastest
+between 512 and 2048 rows), and only a block's text, never the file's, is in memory."""
 
+ProgressCallback = Callable[[int, int], None]
+"""progress(done, total): called after each block of rows, with rows written and to write."""
 
 
 def write_csv(traj: Trajectory, path: str | os.PathLike[str],
-              extra: dict[str, np.ndarray] | None = None) -> str:
+              extra: dict[str, np.ndarray] | None = None, *, every: int = 1,
+              progress: ProgressCallback | None = None) -> str:
     """Write ``traj`` as CSV to ``path`` atomically; returns the path written.
 
-    One header line (:meth:`Trajectory.columns`), then one row per t_k. Every number is
-    written with the fewest digits that read back to the same float64 (Python's repr),
-    -0.0 as 0.0; no index column, ``\n`` line ends. The bytes depend only on the numbers,
-    so two runs of the same simulation give identical files.
+    One header line (:meth:`Trajectory.columns`), then one row per t_k (with ``every=K``:
+    rows 0, K, 2K, ... and always the last row). Every number is written with the fewest
+    digits that read back to the same float64 (Python's repr), -0.0 as 0.0; no index
+    column, ``\n`` line ends. The bytes depend only on the numbers, so two runs of the same
+    simulation give identical files.
 
     ``extra`` appends columns (name -> (N+1,) values) after the trajectory's, e.g. the
     reference point and cross-track error of ``wheelsim follow`` (names in EXTRA_COLUMNS,
     which :func:`read_csv` accepts and ignores).
     """
+    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+        raise OptionError(f"must be a whole number of rows, at least 1, got {every!r}", source="every")
     target = os.fspath(path)
     if traj.batch_size is not None:
         raise OutputError(f"a CSV holds one robot's run, and this is a batch of {traj.batch_size}",
                           source=target, hint="write one member: write_csv(traj.member(i), path)")
     extra = extra or {}
-    with atomic_file(target, "w", encoding="ascii", newline="\n") as f:
-        f.write(",".join(traj.columns() + list(extra)) + "\n")
-        for text in _csv_blocks(traj, [np.asarray(v, dtype=float).reshape(-1, 1) for v in extra.values()]):
+    rows = csv_rows(len(traj.t), int(every))
+    with atomic_file(target, "wb") as f:
+        f.write((",".join(traj.columns() + list(extra)) + "\n").encode("ascii"))
+        for done, text in _csv_blocks(traj, rows, [np.asarray(v, dtype=float).reshape(-1, 1) for v in extra.values()]):
             f.write(text)
+            if progress is not None:
+                progress(done, len(rows))
     return target
 
 
-def _csv_blocks(traj: Trajectory, extra: list[np.ndarray] | None = None) -> Iterator[str]:
+def csv_rows(count: int, every: int) -> np.ndarray:
+    """The row indices written with ``every``: 0, K, 2K, ... and the last one, (m,) int."""
+    rows = np.arange(0, count, every)
+    if rows[-1] != count - 1:
+        rows = np.append(rows, count - 1)
+    return rows
+
+
+def _csv_blocks(traj: Trajectory, rows: np.ndarray, extra: list[np.ndarray] | None = None) -> Iterator[tuple[int, bytes]]:
     parts = [traj.t[:, None], traj.pose, traj.twist, traj.omega]
     if traj.slip is not None:
         parts.append(traj.slip)
@@ -55,27 +74,83 @@ def _csv_blocks(traj: Trajectory, extra: list[np.ndarray] | None = None) -> Iter
     parts += [a for a in (traj.steer, traj.swivel) if a is not None]
     parts += extra or []
     width = sum(p.shape[1] for p in parts)
-    rows = len(traj.t)
-    block = np.empty((min(CSV_BLOCK, rows), width))
-    for r0 in range(0, rows, CSV_BLOCK):
-        r1 = min(r0 + CSV_BLOCK, rows)
+    every_row = len(rows) == len(traj.t)
+    block = np.empty((min(CSV_BLOCK, len(rows)), width))
+    for r0 in range(0, len(rows), CSV_BLOCK):
+        r1 = min(r0 + CSV_BLOCK, len(rows))
+        pick = slice(r0, r1) if every_row else rows[r0:r1]
         b = block[: r1 - r0]
         c = 0
         for p in parts:
-            b[:, c:c + p.shape[1]] = p[r0:r1]
+            b[:, c:c + p.shape[1]] = p[pick]
             c += p.shape[1]
         b += 0.0  # -0.0 + 0.0 is 0.0: no "-0.0" cells
-        yield format_rows(b)
+        yield r1, format_rows(b)
 
 
-def format_rows(block: np.ndarray) -> str:
-    """Rows of floats (m, c) as CSV text, each number in its shortest round-trip form.
+def format_rows(block: np.ndarray) -> bytes:
+    """Rows of floats (m, c) as CSV bytes, each number as Python's repr writes it.
 
-    Python's repr of each float. (A vectorised Ryu in numpy was measured at only 1.4x
-    faster for 290 lines of intricate code, and dropped: ~0.5 us a number it is.)
+    Byte for byte what :func:`format_rows_repr` gives, about 4x faster: the numbers go
+    through pydantic-core's JSON writer (Rust, shortest round-trip digits, the same digits
+    as repr) and only the layout differs from repr's in two ranges, which are written by
+    repr itself: 1e-10 <= |x| < 1e-4 (JSON writes 0.00001 for 1e-05 and 1e-7 for 1e-07)
+    and non-finite numbers. The equivalence is checked on first use against repr (a
+    pydantic-core that formats differently falls back to repr) and by the test suite on
+    millions of random and adversarial floats.
     """
+    if not block.size or not _fast_path_agrees():
+        return format_rows_repr(block)
+    return _format_fast(block)
+
+
+def format_rows_repr(block: np.ndarray) -> bytes:
+    """The reference: Python's repr of every number, ``,`` between, ``\n`` after each row.
+
+    About 0.5 us a number; :func:`format_rows` is the fast route to the same bytes.
+    """
+    if not block.shape[0]:
+        return b""
     fmt = ",".join(["%r"] * block.shape[1]) + "\n"
-    return (fmt * len(block)) % tuple(block.ravel().tolist())
+    return ((fmt * len(block)) % tuple(block.ravel().tolist())).encode("ascii")
+
+
+def _format_fast(block: np.ndarray) -> bytes:
+    import pydantic_core
+
+    a = np.abs(block)
+    with np.errstate(invalid="ignore"):
+        odd = ~((a < 1e-10) | ((a >= 1e-4) & (a < 1e16)))  # NaN compares False: odd too
+    rows = block.tolist()
+    reprs: list[bytes] = []
+    if odd.any():
+        ii, jj = np.nonzero(odd)
+        for i, j in zip(ii.tolist(), jj.tolist()):
+            row = rows[i]
+            reprs.append(repr(row[j]).encode("ascii"))
+            row[j] = None  # JSON null: a placeholder no number can be mistaken for
+    text = pydantic_core.to_json(rows)[2:-2].replace(b"],[", b"\n")
+    if reprs:
+        pieces = text.split(b"null")
+        out = [b""] * (2 * len(pieces) - 1)
+        out[::2] = pieces
+        out[1::2] = reprs
+        text = b"".join(out)
+    return text + b"\n"
+
+
+@functools.cache
+def _fast_path_agrees() -> bool:
+    """Whether the fast route writes what repr writes on a probe of awkward numbers."""
+    probe = np.array([0.0, 1.0, -1.5, 0.1, 1 / 3, 2 / 3, 1e-4, 9.999999999999999e-05, 1e-5, 1.5e-5, 1e-7, 1e-9,
+                      1e-10, 1.2345e-11, 5e-324, 2.2250738585072014e-308, 1e15, 9999999999999998.0, 1e16,
+                      1.2345678901234568e17, 1e22, 1.7976931348623157e308, 123456.789, -0.000123, 4.35, 0.3,
+                      float("inf"), float("-inf"), float("nan")])
+    block = np.concatenate([probe, -probe])[None, :]
+    try:
+        return _format_fast(block) == format_rows_repr(block)
+    except (ImportError, TypeError, ValueError):  # an incompatible pydantic-core: repr is always right
+        return False
 
 
 def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:

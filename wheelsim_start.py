@@ -1,0 +1,33 @@
+"""The ``wheelsim`` script's entry point, outside the package on purpose.
+
+``import wheelsim`` loads numpy and pydantic (about 0.2 s). A Ctrl-C, SIGTERM or SIGHUP in
+that time would print a Python traceback from inside an import, so the signal handlers are
+installed here first, before the package is imported; :func:`wheelsim.cli.main` then installs
+its own. This module imports nothing of wheelsim's at load time.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+
+def _stop(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt(signum)
+
+
+def main() -> None:
+    """Run the command line; an interruption while it loads ends quietly (exit 128 + signal)."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _stop)
+    try:
+        from wheelsim.cli import main as cli_main
+    except KeyboardInterrupt as exc:
+        signum = exc.args[0] if exc.args and isinstance(exc.args[0], int) else int(signal.SIGINT)
+        try:
+            sys.stderr.write(f"wheelsim: interrupted ({signal.Signals(signum).name}) while starting; "
+                             "nothing was written\n")
+        except OSError:
+            pass
+        sys.exit(128 + signum)
+    cli_main()
