@@ -17,10 +17,11 @@ from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
 from ..output.atomic import check_target, prepare_dir
+from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
 from .common import _plain as plain
-from .common import echo, echo_json, parse_floats
+from .common import WRITTEN, echo, echo_json, parse_floats
 from .run_command import plan_outputs, summary_dict, summary_text
 
 T = TypeVar("T")
@@ -87,15 +88,18 @@ def odometry(
     stem = f"{rob.name}_odometry"
     outputs = plan_outputs(rob, out, csv or os.path.join(out, f"{stem}.csv"),
                            None if no_png else png or os.path.join(out, f"{stem}.png"), None, None, 500)
+    outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "log": log})
     enc = read_log(log, rob, counter_bits)
     if enc.kind == "ticks" and tpr is None:
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev",
                           hint="e.g. --ticks-per-rev 4096")
     traj = dead_reckon(rob, enc, tpr, pose0)
     files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
-    for item in outputs:
-        item.write(traj, rob, item.path)
-        files[item.key] = item.path
+    with outs:
+        for item in outputs:
+            item.write(traj, rob, outs.temp(item.key))
+        files.update(outs.commit())
+    WRITTEN.extend(path for path in files.values() if path)
     result = summary_dict(traj, files)
     error = None if enc.truth is None else traj.pose[-1] - enc.truth[-1]
     if error is not None:

@@ -17,8 +17,8 @@ def write_table(path: str | os.PathLike[str], columns: list[str], rows: np.ndarr
     data = np.asarray(rows, float) + 0.0  # no "-0.0" cells
     if data.ndim != 2 or data.shape[1] != len(columns):
         raise ValueError(f"rows of shape {data.shape} do not match {len(columns)} columns")
-    with atomic_file(target, "w", encoding="ascii", newline="\n") as f:
-        f.write(",".join(columns) + "\n")
+    with atomic_file(target, "wb") as f:
+        f.write((",".join(columns) + "\n").encode("ascii"))
         for r0 in range(0, len(data), CSV_BLOCK):
             f.write(format_rows(data[r0:r0 + CSV_BLOCK]))
     return target
