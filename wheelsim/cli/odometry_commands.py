@@ -20,8 +20,8 @@ from ..output.atomic import check_target, prepare_dir
 from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
-from .common import _plain as plain
 from .common import WRITTEN, echo, echo_json, parse_floats
+from .common import _plain as plain
 from .run_command import plan_outputs, summary_dict, summary_text
 
 T = TypeVar("T")
