@@ -90,3 +90,7 @@ class LogFileError(WheelsimError):
 
 class PathFileError(WheelsimError):
     """A path file (CSV x,y[,psi] or YAML waypoints, for ``follow``) that cannot be used."""
+
+
+class UrdfError(WheelsimError):
+    """A URDF that cannot be read, or whose wheels cannot be found or described."""

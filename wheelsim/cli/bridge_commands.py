@@ -50,3 +50,81 @@ def export_command(
     with atomic_file(out) as f:
         f.write(text)
     echo(f"wrote: {out}")
+
+
+@app.command("import")
+def import_command(
+    urdf: Annotated[str, typer.Argument(metavar="ROBOT.urdf", help="A URDF file (plain URDF; expand xacro first).",
+                                        show_default=False)],
+    base: Annotated[Optional[str], typer.Option("--base", metavar="LINK", help="The body's link [default: base_link, "
+                                                "else the root link].", show_default=False)] = None,
+    kind: Annotated[str, typer.Option("--type", metavar="fixed|roller", help="Wheel type of the wheels in --wheels "
+                                      "(all wheels without --wheels).")] = "fixed",
+    phi: Annotated[Optional[str], typer.Option("--phi", metavar="DEG[,DEG...]", help="Roller angle(s) in degrees for "
+                                               "--type roller: one for all, or one per --wheels name.",
+                                               show_default=False)] = None,
+    wheels: Annotated[Optional[str], typer.Option("--wheels", metavar="NAME,NAME...", help="The wheels (joint names) "
+                                                  "that --type applies to [default: all].", show_default=False)] = None,
+    out: Annotated[Optional[str], typer.Option("--out", "-o", metavar="ROBOT.yaml",
+                                               help="Write here instead of to stdout.", show_default=False)] = None,
+) -> None:
+    """Write a robot file from a URDF: its continuous wheel joints, positions, axes and radii.
+
+    The wheels are the continuous joints hanging from the base link (through fixed joints);
+    their centres and axes are taken into the base frame, their radii from the wheel links'
+    cylinder or sphere collision geometry. Each wheel is `fixed` (a standard wheel) unless
+    --type roller --phi gives it rollers. A comment beside each number says where it came from.
+    Needs the optional URDF parser: pip install 'wheelsim[urdf]'.
+
+    Example: wheelsim import tests/urdf/turtlebot3_burger.urdf --out burger.yaml
+    """
+    from ..bridges.urdf import MAX_URDF_BYTES, read_urdf, robot_yaml
+    from ..model.robotfile import parse_robot
+    from .common import parse_floats
+
+    if kind not in ("fixed", "roller"):
+        raise OptionError(f"unknown wheel type {kind!r}", source="--type", hint="fixed or roller")
+    if kind == "fixed" and phi is not None:
+        raise OptionError("--phi is for --type roller", source="--phi", hint="add --type roller")
+    if kind == "roller" and phi is None:
+        raise OptionError("--type roller needs the roller angle", source="--type", hint="add --phi 45 (degrees)")
+    names = [n.strip() for n in wheels.split(",")] if wheels else None
+    roller: dict[str, float] | None = None
+    roller_all: float | None = None
+    if kind == "roller" and phi is not None:
+        angles = parse_floats(phi, "--phi", None, "roller angles in degrees")
+        if names is None:
+            if len(angles) != 1:
+                raise OptionError(f"{len(angles)} angles for all wheels", source="--phi",
+                                  hint="give one angle, or name the wheels with --wheels")
+            roller_all = float(angles[0])
+        else:
+            if len(angles) not in (1, len(names)):
+                raise OptionError(f"{len(angles)} angles for {len(names)} wheels", source="--phi",
+                                  hint="one angle for all of --wheels, or one per wheel")
+            roller = {n: float(angles[0] if len(angles) == 1 else angles[i]) for i, n in enumerate(names)}
+    elif names is not None:
+        raise OptionError("--wheels names the wheels --type roller applies to", source="--wheels",
+                          hint="add --type roller --phi DEG")
+    if out:
+        check_target(out)
+    try:
+        with open(urdf, "rb") as f:
+            data = f.read(MAX_URDF_BYTES + 1)
+    except OSError as exc:
+        raise OptionError(f"cannot read: {exc.strerror}", source=urdf) from None
+    if len(data) > MAX_URDF_BYTES:
+        raise OptionError(f"larger than {MAX_URDF_BYTES // (1024 * 1024)} MiB", source=urdf)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise OptionError("is not UTF-8 text", source=urdf) from None
+    result = read_urdf(text, urdf, base, roller, roller_all)
+    document = robot_yaml(result, urdf)
+    parse_robot(document, out or "<imported robot>")  # what is written must be a valid robot file
+    if out is None:
+        typer.echo(document, nl=False)
+        return
+    with atomic_file(out) as f:
+        f.write(document)
+    echo(f"wrote: {out}")

@@ -1,0 +1,226 @@
+"""`wheelsim import ROBOT.urdf`: URDFs of real robots -> robot files with the hand-written robot's M.
+
+tests/urdf/ holds the URDFs, each with a comment giving the source of its numbers, and the
+robot files written by hand from the same published numbers (robots/mecanum_x.yaml for the
+youBot-sized mecanum base).
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import wheelsim
+import yaml
+from wheelsim.bridges.ros2 import export_ros2
+from wheelsim.bridges.urdf import read_urdf, robot_yaml
+
+URDF = Path(__file__).parent / "urdf"
+ROBOTS = Path(__file__).parent.parent / "robots"
+MECANUM = ["--type", "roller", "--phi", "-45,45,45,-45", "--wheels", "front_left,front_right,rear_left,rear_right"]
+
+
+def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    from wheelsim.cli import main
+
+    before = signal.getsignal(signal.SIGTERM)
+    code: Any = 0
+    try:
+        main(args)
+    except SystemExit as exc:
+        code = exc.code
+    finally:
+        signal.signal(signal.SIGTERM, before)
+    out, err = capsys.readouterr()
+    return int(code or 0), out, err
+
+
+def imported(tmp_path: Path, capsys: pytest.CaptureFixture[str], urdf: str, *extra: str) -> tuple[wheelsim.Robot, str]:
+    out = tmp_path / (Path(urdf).stem + ".yaml")
+    code, stdout, err = run_main(["import", str(URDF / urdf), "--out", str(out), *extra], capsys)
+    assert code == 0, err
+    assert stdout == f"wrote: {out}\n"
+    return wheelsim.load_robot(out), out.read_text()
+
+
+@pytest.mark.parametrize("urdf,hand,extra", [
+    ("turtlebot3_burger.urdf", URDF / "turtlebot3_burger.yaml", []),
+    ("husky.urdf", URDF / "husky.yaml", []),
+    ("youbot_base.urdf", ROBOTS / "mecanum_x.yaml", MECANUM),
+])
+def test_round_trip_gives_the_hand_written_robots_matrices(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                           urdf: str, hand: Path, extra: list[str]) -> None:
+    robot, _ = imported(tmp_path, capsys, urdf, *extra)
+    expected = wheelsim.load_robot(hand)
+    got, want = wheelsim.Kinematics.of(robot), wheelsim.Kinematics.of(expected)
+    assert got.M.shape == want.M.shape
+    np.testing.assert_allclose(got.M, want.M, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got.S, want.S, rtol=0, atol=1e-12)
+    assert [w.type for w in robot.wheels] == [w.type for w in expected.wheels]
+
+
+def test_every_wheel_says_where_its_numbers_came_from(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _, text = imported(tmp_path, capsys, "youbot_base.urdf", *MECANUM)
+    blocks = text.split("\n  - {")
+    assert "centre (-0.235, 0.15, 0) m in base_link via rear_axle_joint (fixed)" in text
+    assert "a = 0.0475 m: wheel_fl collision sphere radius" in text
+    assert "a = 0.0475 m: wheel_fr visual cylinder radius (the link has no collision cylinder)" in text
+    assert "phi = -45 deg: from the command line" in text
+    assert len(blocks) == 5 and all("# axis (" in b for b in blocks[:4])  # each wheel's comments precede it
+    _, burger = imported(tmp_path, capsys, "turtlebot3_burger.urdf")
+    assert "a = 0.033 m: wheel_left_link collision cylinder radius" in burger
+    assert "type fixed: the default" in burger
+    assert "body: {length: 0.14, width: 0.14, dx: -0.032, dy: 0}" in burger
+
+
+def test_burger_exports_the_published_diff_drive_parameters(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """URDF -> robot file -> ros2 parameters: ROBOTIS' turtlebot3_bringup/param/burger.yaml (da785b7) has
+    wheels.separation 0.160 and wheels.radius 0.033."""
+    robot, _ = imported(tmp_path, capsys, "turtlebot3_burger.urdf")
+    export = export_ros2(robot)
+    assert export.controller == "diff_drive_controller"
+    assert export.value("wheel_separation") == pytest.approx(0.160, abs=1e-15)
+    assert export.value("wheel_radius") == 0.033
+    assert export.value("left_wheel_names") == ["wheel_left_joint"]
+
+
+def test_axes_and_mounting_through_turned_frames() -> None:
+    """A wheel whose joint axis points right (-y) drives backwards for a positive speed: theta = 180."""
+    text = (URDF / "husky.urdf").read_text().replace('<axis xyz="0 1 0"/>', '<axis xyz="0 -1 0"/>', 1)
+    robot = read_urdf(text, "husky-flipped")
+    assert robot.wheels[0].theta in (180.0, -180.0) and robot.wheels[1].theta == 0.0
+    bot = wheelsim.parse_robot(robot_yaml(robot, "husky-flipped"))
+    kin = wheelsim.Kinematics.of(bot)
+    assert kin.M[0, 0] == pytest.approx(-1 / 0.1651)  # forward motion spins it backwards
+
+
+def _refused(capsys: pytest.CaptureFixture[str], args: list[str], *words: str) -> None:
+    code, out, err = run_main(args, capsys)
+    assert code == 1 and out == "" and "Traceback" not in err, err
+    assert err.count("\n") == 1 and err.startswith("wheelsim: error: "), err
+    for word in words:
+        assert word in err, err
+
+
+def test_bad_urdfs_and_options_are_refused_in_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    burger = str(URDF / "turtlebot3_burger.urdf")
+    _refused(capsys, ["import", burger, "--base", "chassis"], "no link named 'chassis'", "--base")
+    _refused(capsys, ["import", burger, "--base", "wheel_left_link"], "no continuous wheel joint")
+    _refused(capsys, ["import", burger, "--type", "roller"], "--phi")
+    _refused(capsys, ["import", burger, "--type", "roller", "--phi", "45", "--wheels", "nope"], "no wheel named 'nope'")
+    _refused(capsys, ["import", burger, "--phi", "45"], "--type roller")
+    _refused(capsys, ["import", str(tmp_path / "missing.urdf")], "missing.urdf", "cannot read")
+    cases = {
+        "not_xml.urdf": ("this is not xml", "not a URDF"),
+        "entity.urdf": ('<!DOCTYPE r [<!ENTITY x SYSTEM "file:///etc/passwd">]><robot name="r"/>', "entities"),
+        "mesh_wheel.urdf": ((URDF / "turtlebot3_burger.urdf").read_text().replace(
+            '<geometry><cylinder length="0.018" radius="0.033"/></geometry>',
+            '<geometry><mesh filename="tire.stl"/></geometry>', 1), "no cylinder or sphere"),
+        "tilted.urdf": ((URDF / "husky.urdf").read_text().replace('rpy="1.570795 0 0"', 'rpy="0 0 0"', 1),
+                        "not along its joint's axis"),
+    }
+    for name, (text, words) in cases.items():
+        path = tmp_path / name
+        path.write_text(text)
+        _refused(capsys, ["import", str(path), "--out", str(tmp_path / "out.yaml")], str(path), words)
+        assert not (tmp_path / "out.yaml").exists()
+
+
+def test_a_castor_swivel_is_not_a_wheel() -> None:
+    swivel = """<robot name="r"><link name="base_link"/>
+      <joint name="l" type="continuous"><parent link="base_link"/><child link="lw"/><origin xyz="0 0.2 0"/>
+        <axis xyz="0 1 0"/></joint><link name="lw"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <joint name="r" type="continuous"><parent link="base_link"/><child link="rw"/><origin xyz="0 -0.2 0"/>
+        <axis xyz="0 1 0"/></joint><link name="rw"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <joint name="swivel" type="continuous"><parent link="base_link"/><child link="fork"/><origin xyz="-0.3 0 0"/>
+        <axis xyz="0 0 1"/></joint><link name="fork"/>
+      <joint name="steer" type="revolute"><parent link="base_link"/><child link="knuckle"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint><link name="knuckle"/></robot>"""
+    robot = read_urdf(swivel, "swivel.urdf")
+    assert [w.name for w in robot.wheels] == ["l", "r"]
+    assert any("'swivel'" in n and "not a wheel" in n for n in robot.notes)
+    assert any("'steer' (revolute) is not followed" in n for n in robot.notes)
+    assert "# note: joint 'swivel'" in robot_yaml(robot, "swivel.urdf")
+
+
+def test_without_the_parser_it_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setitem(sys.modules, "urdf_parser_py", None)  # import fails as if not installed
+    _refused(capsys, ["import", str(URDF / "husky.urdf")], "pip install 'wheelsim[urdf]'")
+
+
+def test_stdout_is_the_robot_file(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_main(["import", str(URDF / "husky.urdf")], capsys)
+    assert code == 0, err
+    doc = yaml.safe_load(out)
+    assert doc["name"] == "husky" and len(doc["wheels"]) == 4
+    assert doc["body"] == {"length": 0.9874, "width": 0.5709, "dx": 0, "dy": 0}
+
+
+def test_turned_wheels_of_a_kiwi_drive(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """robots/omni3.yaml's kiwi drive (omni wheels 120 degrees apart on a 0.2 m circle, a = 0.05 m) as a
+    URDF: each joint turned by yaw alpha at L (cos alpha, sin alpha), its axis pointing to the centre,
+    so the wheel drives anticlockwise (theta = alpha + 90 deg)."""
+    joints = []
+    for name, alpha in (("front_left", 60.0), ("rear", 180.0), ("front_right", 300.0)):
+        rad = np.radians(alpha)
+        joints.append(f'<joint name="{name}" type="continuous"><parent link="base_link"/><child link="{name}_w"/>'
+                      f'<origin xyz="{float(0.2 * np.cos(rad))!r} {float(0.2 * np.sin(rad))!r} 0" rpy="0 0 {float(rad)!r}"/>'
+                      f'<axis xyz="-1 0 0"/></joint><link name="{name}_w"><collision><origin rpy="0 1.5707963267948966 0"/>'
+                      '<geometry><cylinder radius="0.05" length="0.02"/></geometry></collision></link>')
+    path = tmp_path / "kiwi.urdf"
+    path.write_text('<robot name="kiwi"><link name="base_link"/>' + "".join(joints) + "</robot>")
+    code, out, err = run_main(["import", str(path), "--type", "roller", "--phi", "0"], capsys)
+    assert code == 0, err
+    robot = wheelsim.parse_robot(out)
+    assert [w.theta for w in robot.wheels] == [150.0, -90.0, 30.0]  # alpha + 90, wrapped to (-180, 180]
+    np.testing.assert_allclose(wheelsim.Kinematics.of(robot).M, wheelsim.Kinematics.of(
+        wheelsim.load_robot(ROBOTS / "omni3.yaml")).M, rtol=0, atol=1e-12)
+
+
+def test_chains_of_fixed_joints_compose_in_order() -> None:
+    """base -> A (fixed: 1 m ahead, turned 90 deg) -> B (fixed: 0.5 m along A's y) -> wheel at B's origin,
+    axis B's y. By hand: B is at (1, 0) + Rz(90) (0, 0.5) = (0.5, 0); the axis is Rz(90) (0, 1, 0) = (-1, 0, 0),
+    so the wheel drives along k x z = (0, 1, 0): theta = 90 deg."""
+    text = """<robot name="chain"><link name="base"/><link name="A"/><link name="B"/>
+      <joint name="ja" type="fixed"><parent link="base"/><child link="A"/><origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/></joint>
+      <joint name="jb" type="fixed"><parent link="A"/><child link="B"/><origin xyz="0 0.5 0"/></joint>
+      <joint name="w" type="continuous"><parent link="B"/><child link="wl"/><axis xyz="0 1 0"/></joint>
+      <link name="wl"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <joint name="w2" type="continuous"><parent link="base"/><child link="wl2"/><origin xyz="0 0.3 0"/>
+        <axis xyz="0 1 0"/></joint>
+      <link name="wl2"><collision><geometry><sphere radius="0.1"/></geometry></collision></link></robot>"""
+    wheel, other = read_urdf(text, "chain.urdf", base="base").wheels
+    assert (wheel.dx, wheel.dy, wheel.theta) == (0.5, 0.0, 90.0)
+    assert (other.dx, other.dy, other.theta) == (0.0, 0.3, 0.0)
+    # From B (up the chain): the first wheel sits at B's origin driving along B's x; the second, at
+    # (0, 0.3) of base, is Rz(-90) ((0, 0.3) - (0.5, 0)) = (0.3, 0.5) in B, its axis Rz(-90) (0, 1) = (1, 0):
+    # it drives along (1, 0, 0) x z = (0, -1, 0), theta = -90 deg.
+    again, other = read_urdf(text, "chain.urdf", base="B").wheels
+    assert (again.dx, again.dy, again.theta) == (0.0, 0.0, 0.0)
+    assert (other.dx, other.dy, other.theta) == (0.3, 0.5, -90.0)
+
+
+def test_rpy_is_urdfs_fixed_axis_roll_pitch_yaw() -> None:
+    """URDF's rpy is R = Rz(yaw) Ry(pitch) Rx(roll): scipy's extrinsic 'xyz' Euler angles."""
+    from scipy.spatial.transform import Rotation
+    from wheelsim.bridges.urdf import _origin
+
+    class Pose:
+        xyz = [0.1, -0.2, 0.3]
+        rpy = [0.3, -0.7, 1.9]
+
+    T = _origin(Pose())
+    np.testing.assert_allclose(T[:3, :3], Rotation.from_euler("xyz", Pose.rpy).as_matrix(), atol=1e-15)
+    np.testing.assert_allclose(T[:3, 3], Pose.xyz)
+
+
+def test_a_base_below_the_wheels_link_finds_them_upwards(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The Husky's wheels hang from base_link; base_footprint (its fixed child) sees the same wheels."""
+    robot, _ = imported(tmp_path, capsys, "husky.urdf", "--base", "base_footprint")
+    np.testing.assert_allclose(wheelsim.Kinematics.of(robot).M,
+                               wheelsim.Kinematics.of(wheelsim.load_robot(URDF / "husky.yaml")).M, atol=1e-12)
