@@ -189,12 +189,6 @@ def test_read_csv_refuses_malformed(tmp_path, text, line, needle):
     assert info.value.line == line and needle in str(info.value), str(info.value)
 
 
-def test_run_help_default_duration_is_simulates():
-    from wheelsim.cli.run_command import DEFAULT_DURATION as shown
-    from wheelsim.simulation.simulator import DEFAULT_DURATION
-    assert shown == DEFAULT_DURATION
-
-
 def test_public_simulate_is_the_function_even_after_its_module_loads():
     import wheelsim
     import wheelsim.simulation.simulator

@@ -21,14 +21,13 @@ from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
+from ..simulation.timegrid import DEFAULT_DURATION
 from . import app, progress, report
 from .common import WRITTEN, echo, echo_json, parse_floats, warn
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
     from ..simulation.trajectory import Trajectory
 
-DEFAULT_DURATION = 10.0
-"""simulate()'s default for constant inputs (wheelsim.simulation.DEFAULT_DURATION, checked by a test)."""
 
 SLIP_WARN = 1e-9
 """Slip (rad/s) above which the wheels are said to fight."""
@@ -96,29 +95,18 @@ def run(
 
     Example: wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5
     """
-    given = [name for name, value in (("--omega", omega), ("--twist", twist), ("--schedule", schedule))
-             if value is not None]
-    if len(given) != 1:
-        raise OptionError("give exactly one of --omega, --twist or --schedule"
-                          + (f" (got {' and '.join(given)})" if given else ""),
-                          hint="e.g. wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5")
     from ..simulation.simulator import simulate
 
     rob = load_robot(robot)
     kin = Kinematics.of(rob)
-    if omega is not None:
-        kin.require_driven()
     pose0 = parse_floats(initial, "--initial", 3, "numbers x,y,psi (m, m, degrees)")
     pose0[2] = math.radians(pose0[2])
-    omega_v = None if omega is None else parse_floats(
-        omega, "--omega", len(kin.wheels), "wheel speeds (rad/s) for " + ", ".join(kin.wheels))
+    # Flags become the library's values; the library checks counts, driven wheels and steering
+    # and names its parameters, which the CLI's error handler maps back to these flags.
+    omega_v = None if omega is None else parse_floats(omega, "--omega", what="wheel speeds (rad/s)")
     twist_v = None if twist is None else parse_floats(twist, "--twist", 3, "numbers u,v,r")
+    steer_v = None if steer is None else np.radians(parse_floats(steer, "--steer", what="steering angles (degrees)"))
     steered = [w.name for w in rob.wheels if w.type is WheelKind.STEERED]
-    if steer is not None and not steered:
-        raise OptionError(f"robot {rob.name!r} has no steered wheels", source="--steer",
-                          hint="--steer sets the angles of wheels with type: steered")
-    steer_v = None if steer is None else np.radians(parse_floats(
-        steer, "--steer", len(steered), "steering angles (degrees) for " + ", ".join(steered)))
     if steered and omega is not None and steer is None:
         warn(f"{robot}: steered wheels {', '.join(steered)} are held at their theta in the robot file; "
              "give --steer (degrees) or drive with --twist")

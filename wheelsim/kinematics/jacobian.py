@@ -296,7 +296,7 @@ class Kinematics:
         """Raise KinematicsError when there are no wheel speeds to give (no driven wheel)."""
         if not self.wheels:
             raise KinematicsError(f"robot {self.robot!r} has no driven wheels, so it takes no wheel speeds",
-                                  source="--omega", hint="a wheel with a motor has driven: true (castors never do)")
+                                  source="omega", hint="a wheel with a motor has driven: true (castors never do)")
 
     def forward(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Wheel speeds (..., n) rad/s -> twist (..., 3), rolling slip (..., n), side slip (..., k).

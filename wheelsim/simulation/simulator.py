@@ -31,11 +31,8 @@ from .inputs import Input, Twists, WheelSpeeds
 from .integrate import METHODS, arc, integrate, integrate_constant
 from .plan import Plan, extend, make_plan, resolve
 from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
-from .timegrid import check_dt, grid_times, step_count
+from .timegrid import DEFAULT_DURATION, check_dt, grid_times, step_count
 from .trajectory import Trajectory
-
-DEFAULT_DURATION = 10.0
-"""Seconds simulated for constant inputs when no duration is given (the seed's 10 s)."""
 
 
 def simulate(
@@ -117,7 +114,7 @@ def _input(inputs: object, omega: Any, twist: Any, schedule: Any, steer: Any, in
         raise OptionError("give exactly one of omega, twist or schedule" +
                           (f" (got {' and '.join(given)})" if len(given) > 1 else ""),
                           source=given[1] if len(given) > 1 else "omega",
-                          hint="e.g. omega=[1.5, -1.5, 1.5, -1.5], twist=[0, 0.45, 0] or schedule='file.yaml'")
+                          hint="pass one of omega=..., twist=... or schedule=...")
     if interp is not None and interp not in ("hold", "linear"):
         raise OptionError(f"unknown interpolation {interp!r}", source="interp", hint="choose hold or linear")
     if steer is not None and omega is None:

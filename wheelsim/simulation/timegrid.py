@@ -13,6 +13,8 @@ from ..errors import OptionError
 
 MAX_STEPS = 50_000_000
 """Most steps one run may have: (N+1) poses, twists and wheel speeds are ~3 GB there."""
+DEFAULT_DURATION = 10.0
+"""Seconds simulated for constant inputs when no duration is given (the seed's 10 s)."""
 GRID_TOL = 1e-9
 """duration / dt must be within this (relative) of a whole number."""
 
