@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import signal
 from pathlib import Path
 from typing import Any
@@ -72,6 +73,8 @@ def _make(kind: str | None, tmp: Path) -> None:
                 f.write(chunk)
     elif kind == "file":
         (tmp / "file").write_bytes(KEEP)
+    elif kind == "fifo":  # read as a file, a FIFO without a writer blocks forever
+        os.mkfifo(tmp / "fifo")
     elif kind is not None:
         raise AssertionError(f"unknown make: {kind}")
 

@@ -9,7 +9,7 @@
 #            the file or option, the field path and, where known, FILE:LINE.
 #   needs:   run  -> skipped while the run command does not exist.
 #   make:    big (a 30 MB {tmp}/big.yaml), file ({tmp}/file, a regular file whose content
-#            must be unchanged afterwards).
+#            must be unchanged afterwards), fifo ({tmp}/fifo, a named pipe nobody writes).
 #   subprocess: true -> through the installed script rather than main() in-process.
 #   xfail:   a known gap, with the reason (strict: remove the mark once it passes).
 
@@ -165,3 +165,18 @@
 - {id: out-in-proc, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "/proc/wheelsim-out"], code: 1, expect: ["/proc/wheelsim-out"], needs: run}
 - {id: csv-is-a-directory, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}"], code: 1, expect: ["directory"], needs: run}
 - {id: csv-under-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}/file/run.csv"], code: 1, expect: ["file", "not a directory"], make: file, needs: run}
+
+# ---- issue 10: numbers YAML 1.1 reads differently, overflows, clashes, non-regular files -----
+- {id: yaml11-octal-phi, args: [info, "{bad}/robots/phi_octal.yaml"], code: 1, expect: ["phi_octal.yaml:5: wheels[2].phi:", "octal (37)", "did you mean 45?"]}
+- {id: yaml11-octal-010, args: [matrix, "{bad}/robots/theta_octal.yaml"], code: 1, expect: ["theta_octal.yaml:5: wheels[2].theta:", "octal (8)", "did you mean 10?"]}
+- {id: yaml11-sexagesimal, args: [info, "{bad}/robots/theta_sexagesimal.yaml"], code: 1, expect: ["theta_sexagesimal.yaml:5: wheels[2].theta:", "base-60", "(90)"]}
+- {id: yaml11-binary, args: [info, "{bad}/robots/phi_binary.yaml"], code: 1, expect: ["phi_binary.yaml:5: wheels[2].phi:", "binary", "(3)"]}
+- {id: yaml11-octal-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/duration_octal.yaml", --out, "{out}"], code: 1, expect: ["duration_octal.yaml:1: [0].duration:", "octal (8)", "did you mean 10?"], needs: run}
+- {id: schedule-integer-400-digits, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_400_digits.yaml", --out, "{out}"], code: 1, expect: ["omega_400_digits.yaml:2: [1].omega[3]:", "too large"], needs: run, subprocess: true}
+- {id: skid-icr-span-1e-300, args: [info, "{bad}/robots/skid_span_tiny.yaml"], code: 1, expect: ["skid_span_tiny.yaml:2: skid.y_left:", "1e-300", "apart"]}
+- {id: skid-icr-span-denormal, args: [run, "{bad}/robots/skid_span_denormal.yaml", --omega, "1,1,1,1", --out, "{out}"], code: 1, expect: ["skid_span_denormal.yaml:2: skid.y_left:", "5e-324"], needs: run, subprocess: true}
+- {id: wheel-name-is-a-steer-column, args: [info, "{bad}/robots/steer_name_clash.yaml"], code: 1, expect: ["steer_name_clash.yaml:4: wheels[1].name:", "'steer_fl'", "'fl'"]}
+- {id: schedule-empty-says-schedule, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "a schedule is a list of segments"], needs: run}
+- {id: robot-is-a-fifo, args: [info, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
+- {id: schedule-is-a-fifo, args: [run, "{robots}/mecanum.yaml", --schedule, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, needs: run}
+- {id: omega-overflows-heading, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"], needs: run}

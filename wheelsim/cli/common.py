@@ -6,6 +6,7 @@ import json
 import math
 import re
 import sys
+import unicodedata
 from typing import Any
 
 import numpy as np
@@ -32,6 +33,13 @@ def parse_floats(text: str, option: str, count: int | None = None, what: str = "
     if count is not None and len(values) != count:
         raise OptionError(f"expected {count} {what}, got {len(values)}", source=option)
     return np.array(values, dtype=float)
+
+
+def printable(text: str) -> str:
+    """``text`` safe for a terminal: control and format characters (ESC, BEL, newlines,
+    U+202E right-to-left override, zero-width marks) written as escapes like ``\\x1b``."""
+    return "".join(ch if ch == " " or unicodedata.category(ch)[0] not in "CZ"
+                   else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 def echo(text: str = "") -> None:

@@ -16,6 +16,7 @@ from ..kinematics.jacobian import AXES, Analysis, Kinematics, describe
 from ..kinematics.limits import Extent, Limits
 from ..kinematics.mobility import mobility
 from ..model.robot import Robot
+from .common import printable
 
 MATRIX_FORMATS = ("text", "json", "csv", "c")
 TWIST_UNITS = ("m/s", "m/s", "rad/s")
@@ -200,7 +201,7 @@ def unit_warnings(robot: Robot) -> list[str]:
 
 def info_text(robot: Robot, kin: Kinematics, an: Analysis) -> str:
     """The human ``info`` report."""
-    out = [f"robot {robot.name}" + (f": {robot.description}" if robot.description else ""),
+    out = [f"robot {robot.name}" + (f": {printable(robot.description)}" if robot.description else ""),
            f"angles in {'degrees' if robot.angle_unit == 'deg' else 'radians'}; lengths in metres", "",
            wheel_table(robot), ""]
     sv = ", ".join(_fmt(s) for s in an.singular_values)

@@ -226,6 +226,12 @@ class Skid(BaseModel):
             raise PydanticCustomError("skid_model", "give either track_factor, or y_left and y_right (and x_icr)")
         if icr and (self.y_left is None or self.y_right is None or self.y_left <= self.y_right):
             raise PydanticCustomError("skid_model", "y_left and y_right are both needed, with y_left > y_right")
+        if icr and self.y_left is not None and self.y_right is not None and self.y_left - self.y_right < MIN_SIZE:
+            # r = (v_R - v_L) / (y_l - y_r): a span of 1e-300 m makes r 1e300 times the speeds
+            raise PydanticCustomError("skid_model", "y_left - y_right is {span} m; the ICRs must be at least {min} m "
+                                      "(a micrometre) apart", {"span": self.y_left - self.y_right, "min": MIN_SIZE,
+                                                               "path": ("skid", "y_left")})
+
         if self.track_factor is not None and self.x_icr != 0.0:
             raise PydanticCustomError("skid_model", "x_icr goes with y_left and y_right, not track_factor")
         return self
@@ -274,6 +280,14 @@ class Robot(BaseModel):
                     "a wheel that may steer past that is unlimited: remove max_steer",
                     {"path": ("wheels", i, "max_steer"), "value": wheel.max_steer, "unit": self.angle_unit,
                      "limit": "180" if self.angle_unit == "deg" else "pi"})
+        steered = {w.name for w in self.wheels if w.type == "steered"}
+        for i, wheel in enumerate(self.wheels):
+            # a schedule CSV has a column per wheel and steer_<name> per steered wheel
+            if wheel.name.startswith("steer_") and wheel.name[len("steer_"):] in steered:
+                raise PydanticCustomError(
+                    "name_clash", "wheel name '{name}' is also the schedule column for the angle of steered wheel "
+                    "'{other}'; rename one of them",
+                    {"path": ("wheels", i, "name"), "name": wheel.name, "other": wheel.name[len("steer_"):]})
         driven_dy = [w.dy for w in self.wheels if w.driven]
         if self.skid is not None and not (any(y > 0 for y in driven_dy) and any(y < 0 for y in driven_dy)):
             raise PydanticCustomError("skid_sides", "a skid model needs driven wheels on both sides (dy > 0 and dy < 0)",

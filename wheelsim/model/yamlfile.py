@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 from typing import Any
 
 import yaml
 
-from ..errors import WheelsimError
+from ..errors import RobotFileError, ScheduleError, WheelsimError
 
 MAX_BYTES = 1 << 20
 """Largest file read (1 MiB); robot and schedule files are a few kilobytes."""
@@ -42,12 +43,12 @@ class _Loader(yaml.SafeLoader):
 
     _depth = 0
 
-    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH + 1:
-                raise _TooDeep(self.peek_event().start_mark)
-            return super().compose_node(parent, index)  # type: ignore[misc]
+                raise _TooDeep(self.peek_event().start_mark)  # type: ignore[no-untyped-call]
+            return super().compose_node(parent, index)
         finally:
             self._depth -= 1
 
@@ -69,10 +70,16 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     source = os.fspath(path)
     if not source:
         raise error(f"no {what} given: the path is empty", source="''")
-    if not os.path.exists(source):
-        raise error(f"{what} not found", source=source, hint="check the path")
-    if os.path.isdir(source):
+    try:
+        st = os.stat(source)
+    except FileNotFoundError:
+        raise error(f"{what} not found", source=source, hint="check the path") from None
+    except OSError as exc:
+        raise error(f"cannot read: {exc.strerror}", source=source) from None
+    if stat.S_ISDIR(st.st_mode):
         raise error(f"is a directory, not a {what}", source=source)
+    if not stat.S_ISREG(st.st_mode):  # a FIFO would block the read forever, a device never end
+        raise error(f"is not a regular file (a pipe, device or socket), not a {what}", source=source)
     try:
         with open(source, "rb") as f:
             raw = f.read(MAX_BYTES + 1)
@@ -88,13 +95,20 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
         raise error(f"not UTF-8 text (byte {exc.start})", source=source) from None
 
 
+EMPTY_HINTS: dict[type[WheelsimError], str] = {
+    RobotFileError: "a robot file needs at least 'name' and 'wheels'",
+    ScheduleError: "a schedule is a list of segments, e.g. - {duration: 2, omega: [1, 1, 1, 1]}",
+}
+"""What an empty file of each kind (told apart by its error class) should hold."""
+
+
 def parse_yaml(text: str, source: str, error: type[WheelsimError]) -> tuple[Any, dict[Path, int]]:
     """Parse one YAML document into plain data and a map from value path to 1-based line.
 
     A path is a tuple of mapping keys and sequence indices, e.g. ``("wheels", 2, "phi")``.
     """
     if not text.strip():
-        raise error("file is empty", source=source, hint="a robot file needs at least 'name' and 'wheels'")
+        raise error("file is empty", source=source, hint=EMPTY_HINTS.get(error))
     try:
         node = yaml.compose(text, Loader=_Loader)
     except _TooDeep as exc:
@@ -160,7 +174,7 @@ class _Builder:
             if node.tag != _CORE + "seq":
                 raise self.fail(f"YAML tag {node.tag!r} is not allowed", node, path)
             return [self.build(item, path + (i,), depth + 1) for i, item in enumerate(node.value)]
-        if node.tag != _CORE + "map":
+        if node.tag != _CORE + "map" or not isinstance(node, yaml.MappingNode):
             raise self.fail(f"YAML tag {node.tag!r} is not allowed", node, path)
         out: dict[str, Any] = {}
         for key_node, value_node in self.merged(node):
@@ -175,12 +189,25 @@ class _Builder:
         return out
 
     def scalar(self, node: yaml.ScalarNode, path: Path) -> Any:
-        """The value of a plain scalar; a number too long to convert is refused, not raised."""
+        """The value of a plain scalar; a number too long to convert is refused, not raised.
+
+        Numbers that YAML 1.1 (PyYAML) reads differently from YAML 1.2 and from what people
+        mean are refused with what was probably meant: ``045`` (octal 37), ``0b11`` (binary
+        3), ``1:30`` (base 60: 90). An integer beyond float64 is refused here too.
+        """
+        if node.tag in (_CORE + "int", _CORE + "float") and node.style is None:
+            meant = _yaml11_number(node.value)
+            if meant is not None:
+                raise self.fail(meant, node, path, "quote it if it is text")
         try:
-            return self.scalars.construct_object(node)
+            value = self.scalars.construct_object(node)
         except (ValueError, OverflowError):
             raise self.fail(f"cannot read {_clip(node.value)!r} ({len(node.value)} characters) as a number",
                             node, path, "write at most a few hundred digits") from None
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX_INT:
+            raise self.fail(f"the integer {_clip(node.value)!r} ({len(node.value)} digits) is too large for a number",
+                            node, path, "numbers must be below about 1.8e308") from None
+        return value
 
     def merged(self, node: yaml.MappingNode, depth: int = 0,
                within: frozenset[int] = frozenset()) -> list[tuple[yaml.Node, yaml.Node]]:
@@ -212,6 +239,31 @@ class _Builder:
                 seen.add(_key_text(key_node))
                 out.append((key_node, value_node))
         return out + own
+
+
+_FLOAT_MAX_INT = int(1.7976931348623157e308)
+"""Integers larger than this have no float64: float() of them raises OverflowError."""
+_OCTAL = re.compile(r"^([-+]?)0([0-7_]+)$")
+_BINARY = re.compile(r"^([-+]?)0b([01_]+)$")
+_SEXAGESIMAL = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+
+
+def _yaml11_number(text: str) -> str | None:
+    """Why a YAML 1.1 number would be misread, and what was probably meant, or None."""
+    if m := _OCTAL.match(text):
+        digits = m.group(2).replace("_", "").lstrip("0") or "0"
+        return (f"{text} has a leading zero, which YAML 1.1 reads as octal ({int(m.group(1) + m.group(2), 8)}); "
+                f"did you mean {m.group(1)}{digits}?")
+    if m := _BINARY.match(text):
+        return f"{text} is a YAML 1.1 binary number ({int(text.replace('_', ''), 0)}); write it in decimal"
+    if _SEXAGESIMAL.match(text):
+        parts = text.lstrip("+-").split(":")
+        value = 0.0
+        for part in parts:
+            value = value * 60 + float(part.replace("_", ""))
+        value = -value if text.startswith("-") else value
+        return f"{text} is a YAML 1.1 base-60 number ({value:g}); write the number you mean, e.g. {value:g}"
+    return None
 
 
 def _key_text(node: yaml.Node) -> object:
