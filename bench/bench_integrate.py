@@ -105,12 +105,12 @@ def main() -> None:
         repeats = 7 if n <= 10**5 else (3 if n <= 10**6 else 2)
         # warm up once at this size (imports, caches), untimed
         simulate(robot, omega=omega[: min(n, 1000)], dt=DT)
-        runs = {method: (lambda m=method: simulate(robot, omega=omega, dt=DT, integrator=m))
+        runs = {method: (lambda m=method, w=omega: simulate(robot, omega=w, dt=DT, integrator=m))
                 for method in ("exact", "euler", "rk4")}
-        runs["bare"] = lambda: integrate(twists, DT)
+        runs["bare"] = lambda z=twists: integrate(z, DT)
         measured = n <= args.loop_max
         if measured:
-            runs["loop"] = lambda: seed_loop(kin.W, omega, DT)
+            runs["loop"] = lambda w=omega: seed_loop(kin.W, w, DT)
         # round-robin repeats, best of each: a burst of load elsewhere hits all alike
         best = {name: math.inf for name in runs}
         for i in range(repeats):
@@ -121,13 +121,13 @@ def main() -> None:
         rates = {name: n / t for name, t in best.items()}
         if measured:
             loop_rate = rates["loop"]
-        peak = peak_bytes(lambda: simulate(robot, omega=omega, dt=DT, integrator="exact"))
+        peak = peak_bytes(lambda w=omega: simulate(robot, omega=w, dt=DT, integrator="exact"))
         mark = " " if measured else "*"
         ratio = rates["exact"] / loop_rate if loop_rate else float("nan")
         print(f"{n:>9.0e} {rates['exact'] / 1e6:7.2f} {rates['euler'] / 1e6:7.2f} {rates['rk4'] / 1e6:7.2f} "
               f"{rates['bare'] / 1e6:7.2f} {loop_rate / 1e6:6.3f}{mark} {ratio:10.0f}{mark} {peak / n:7.1f}",
               flush=True)
-        del omega, twists
+        del omega, twists, runs  # free this size before allocating the next
     print("# B/step: tracemalloc peak of simulate(exact) / N; the Trajectory alone is "
           "t 8 + pose 24 + twist 24 + omega 32 + slip 32 = 120 B/step")
 

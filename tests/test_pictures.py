@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 from PIL import Image, ImageSequence
 
-from wheelsim.pictures import draw
-from wheelsim.pictures.animate import COLOURS, MAX_FPS, GifInfo, plan_frames, write_gif
 from wheelsim.errors import OptionError, OutputError
 from wheelsim.kinematics.jacobian import Kinematics
-from wheelsim.pictures.plot import write_png
 from wheelsim.model.robotfile import parse_robot
+from wheelsim.pictures import draw
+from wheelsim.pictures.animate import COLOURS, MAX_FPS, GifInfo, plan_frames, write_gif
+from wheelsim.pictures.plot import write_png
 from wheelsim.simulation.trajectory import Trajectory
 
 MECANUM = """

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from wheelsim.errors import KinematicsError, OptionError, ScheduleError, TrajectoryFileError
-from wheelsim.simulation.simulator import simulate
 from wheelsim.output.csvfile import read_csv, write_csv
+from wheelsim.simulation.simulator import simulate
 
 
 def seed_mecanum_loop(omega, a=0.3, l_total=0.6, w_total=0.4, dt=0.1, ts=10.0):

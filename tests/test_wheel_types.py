@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
+from tests.cli_helpers import ROBOTS
 from wheelsim import Kinematics, KinematicsError, load_robot, parse_robot
 from wheelsim.kinematics.mobility import mobility
 from wheelsim.kinematics.steering import steered_kinematics, steering_angles
-from tests.cli_helpers import ROBOTS
 
 
 def one(text: str) -> Kinematics:
@@ -155,14 +155,17 @@ def test_castor_swivel_matches_a_fine_reference() -> None:
     got = castor_swivel(w, twist, dt, np.array([2.5]))[:, 0]
     dx, dy, d = -0.3, 0.0, 0.04
     s, ref = 2.5, [2.5]
+    def swivel_rate(x: float, vx: float, vy: float, r: float) -> float:
+        return (-vx * math.sin(x) + vy * math.cos(x)) / d - r
+
     for u, v, r in twist:
         vx, vy = u - r * dy, v + r * dx
-
-        def f(x: float) -> float:
-            return (-vx * math.sin(x) + vy * math.cos(x)) / d - r
         h = dt / 50
         for _ in range(50):
-            k1 = f(s); k2 = f(s + h / 2 * k1); k3 = f(s + h / 2 * k2); k4 = f(s + h * k3)
+            k1 = swivel_rate(s, vx, vy, r)
+            k2 = swivel_rate(s + h / 2 * k1, vx, vy, r)
+            k3 = swivel_rate(s + h / 2 * k2, vx, vy, r)
+            k4 = swivel_rate(s + h * k3, vx, vy, r)
             s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         ref.append(s)
     np.testing.assert_allclose(got, ref, atol=1e-9)
