@@ -14,9 +14,9 @@ SCRIPT = Path(sys.executable).parent / "wheelsim"
 
 def wheelsim(*args: str, cwd: Path | str = ROOT, timeout: float = 120) -> subprocess.CompletedProcess[str]:
     """Run ``wheelsim ARGS`` (the console script installed beside this Python)."""
-    command = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "wheelsim"]
+    assert SCRIPT.exists(), f"no console script {SCRIPT}: install the project (make test does) before its CLI tests"
     env = {**os.environ, "COLUMNS": "100", "PYTHONHASHSEED": "0"}
-    return subprocess.run(command + list(args), cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
+    return subprocess.run([str(SCRIPT), *args], cwd=cwd, capture_output=True, text=True, timeout=timeout, env=env)
 
 
 def assert_clean_refusal(result: subprocess.CompletedProcess[str], code: int = 1, *needles: str) -> None:

@@ -22,19 +22,16 @@ from typing import Any
 import pytest
 import yaml
 
-from tests.cli_helpers import ROBOTS, ROOT, wheelsim
+from tests.cli_helpers import ROBOTS, wheelsim
 
 BAD = Path(__file__).resolve().parent / "bad"
 CASES: list[dict[str, Any]] = yaml.safe_load((BAD / "cases.yaml").read_text())
-HAS_RUN = (ROOT / "wheelsim" / "cli" / "run_command.py").exists()
 KEEP = b"a file that was here before; it must survive a refused run\n"
 BIG_BYTES = 30 * 1024 * 1024
 
 
 def _param(case: dict[str, Any]) -> Any:
     marks = []
-    if case.get("needs") == "run":
-        marks.append(pytest.mark.skipif(not HAS_RUN, reason="the run command does not exist yet"))
     if case.get("xfail"):
         marks.append(pytest.mark.xfail(reason=case["xfail"], strict=True))
         marks.append(pytest.mark.filterwarnings("ignore::RuntimeWarning"))
@@ -232,7 +229,6 @@ def test_degenerate_inverse_refuses_lost_direction(capsys: pytest.CaptureFixture
     assert code == 0, err
 
 
-@pytest.mark.skipif(not HAS_RUN, reason="the run command does not exist yet")
 @pytest.mark.parametrize("name,omega", [("rank0_no_driven.yaml", None), ("rank1_one_point.yaml", "1,1,1"),
                                         ("rank2_all_at_origin.yaml", "1,-0.5,-0.5"),
                                         ("phi_near_90.yaml", "1,-1,1,-1")])

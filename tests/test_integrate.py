@@ -35,14 +35,35 @@ def textbook_arc(twist, t, initial=(0.0, 0.0, 0.0)):
 
 
 def seed_loop(twists, dt, initial):
-    """The seed's chapter 1/3 MATLAB loop, transcribed literally (lists, J(psi) * zeta)."""
-    eta = [list(initial)]
-    for i, zeta in enumerate(twists):
+    """The seed's chapter 1/3 MATLAB loop, line for line in plain Python floats.
+
+    MATLAB (the seed's Mecanum function; chapter 1 has the same body with a fixed zeta)::
+
+        for i = 1:length(t)
+            psi = eta(3,i);
+            J_psi = [cos(psi) -sin(psi) 0;
+                     sin(psi)  cos(psi) 0;
+                     0         0        1];
+            zeta(:,i) = W*omega;              % chapter 1: zeta = [u;v;r]
+            eta_dot(:,i) = J_psi*zeta(:,i);
+            eta(:,i+1) = eta(:,i) + dt*eta_dot(:,i);
+        end
+
+    ``twists`` holds zeta(:,i) for each i. J_psi*zeta is MATLAB's matrix-vector product,
+    each row summed left to right from 0 (what dgemv does for a 3 x 3 matrix); eta is kept
+    as a list of columns, 0-based here where MATLAB is 1-based.
+    """
+    eta = [[float(initial[0]), float(initial[1]), float(initial[2])]]
+    for i in range(len(twists)):
         psi = eta[i][2]
-        j_psi = [[math.cos(psi), -math.sin(psi), 0.0],
+        J_psi = [[math.cos(psi), -math.sin(psi), 0.0],
                  [math.sin(psi), math.cos(psi), 0.0],
                  [0.0, 0.0, 1.0]]
-        eta_dot = [j_psi[row][0] * zeta[0] + j_psi[row][1] * zeta[1] + j_psi[row][2] * zeta[2] for row in range(3)]
+        zeta = [float(c) for c in twists[i]]
+        eta_dot = [0.0, 0.0, 0.0]
+        for row in range(3):
+            for col in range(3):
+                eta_dot[row] = eta_dot[row] + J_psi[row][col] * zeta[col]
         eta.append([eta[i][row] + dt * eta_dot[row] for row in range(3)])
     return np.array(eta)
 
@@ -108,19 +129,22 @@ def test_tolerance_is_relative_1e9():
 
 
 def test_euler_reproduces_seed_chapter1():
+    """Bit for bit: euler exists to reproduce the seed's numbers, so no tolerance."""
     twists = [(0.1, 0.1, 0.0)] * 101  # the loop runs length(t) = 101 times
     ref = seed_loop(twists, 0.1, (0.0, 0.0, 0.0))[:101]  # and plots the first length(t) poses
     got = integrate(np.array(twists[:100]), 0.1, (0, 0, 0), "euler")
-    assert np.max(np.abs(got - ref)) <= 1e-12
-    assert np.allclose(got[-1], [1.0, 1.0, 0.0], atol=1e-12)
+    assert got.shape == ref.shape == (101, 3)
+    assert np.array_equal(got, ref), np.flatnonzero(got != ref)
+    assert np.allclose(got[-1], [1.0, 1.0, 0.0], rtol=0, atol=1e-12)  # the seed's (1, 1), up to its sums' round-off
 
 
 def test_euler_equals_literal_loop_for_varying_twists():
+    """Bit for bit over three blocks of CHUNK steps, from a turned start: blocks continue exactly."""
     rng = np.random.default_rng(3)
-    twists = rng.normal(size=(70_000, 3))  # more than two blocks: blocks must continue exactly
+    twists = rng.normal(size=(70_000, 3))
     ref = seed_loop(twists.tolist(), 0.01, (0.3, -0.2, 1.0))
     got = integrate(twists, 0.01, (0.3, -0.2, 1.0), "euler")
-    assert np.max(np.abs(got - ref)) <= 1e-12
+    assert np.array_equal(got, ref), np.flatnonzero(got != ref)[:10]
 
 
 # --------------------------------------------------------------------------------------

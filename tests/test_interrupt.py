@@ -14,18 +14,15 @@ import os
 import signal
 import stat
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
+
+from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
 from wheelsim.errors import OutputError
 from wheelsim.output.atomic import TEMP_PREFIX, atomic_file
 
-from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
-
-HAS_RUN = (ROOT / "wheelsim" / "cli" / "run_command.py").exists()
-HAS_ANIMATE = (ROOT / "wheelsim" / "cli" / "picture_commands.py").exists()
 BEFORE = b"t,x,y\n0,0,0\n# an earlier run's file: it must survive an interrupted one\n"
 MECANUM = str(ROBOTS / "mecanum.yaml")
 
@@ -55,8 +52,7 @@ def interrupt_while_writing(args: list[str], directory: Path, sig: int, timeout:
 
     With ``gif_only``: wait until the run's CSV and PNG are complete and its GIF is being written.
     """
-    command = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "wheelsim"]
-    proc = subprocess.Popen(command + args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    proc = subprocess.Popen([str(SCRIPT), *args], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=_default_sigint)
     deadline = time.monotonic() + timeout
     try:
@@ -93,7 +89,6 @@ def _assert_interrupted_cleanly(result: subprocess.CompletedProcess, directory: 
 SIGNALS = [pytest.param(signal.SIGINT, id="SIGINT"), pytest.param(signal.SIGTERM, id="SIGTERM")]
 
 
-@pytest.mark.skipif(not HAS_RUN, reason="the run command does not exist yet")
 @pytest.mark.parametrize("sig", SIGNALS)
 def test_interrupted_run_leaves_no_partial_csv(sig: int, tmp_path: Path) -> None:
     out = tmp_path / "out"
@@ -108,7 +103,6 @@ def test_interrupted_run_leaves_no_partial_csv(sig: int, tmp_path: Path) -> None
     _assert_interrupted_cleanly(result, out, before)
 
 
-@pytest.mark.skipif(not (HAS_RUN and HAS_ANIMATE), reason="the run and animate commands do not exist yet")
 @pytest.mark.parametrize("sig", SIGNALS)
 def test_interrupted_gif_leaves_no_partial_file(sig: int, tmp_path: Path) -> None:
     csv = tmp_path / "run.csv"
@@ -124,12 +118,6 @@ def test_interrupted_gif_leaves_no_partial_file(sig: int, tmp_path: Path) -> Non
     _assert_interrupted_cleanly(result, gifs, before)
 
 
-def _run_has(option: str) -> bool:
-    source = ROOT / "wheelsim" / "cli" / "run_command.py"
-    return source.exists() and f'"{option}"' in source.read_text()
-
-
-@pytest.mark.skipif(not _run_has("--gif"), reason="run does not write GIFs yet")
 @pytest.mark.parametrize("sig", SIGNALS)
 def test_interrupted_run_gif_leaves_no_partial_file(sig: int, tmp_path: Path) -> None:
     """run writes its CSV (elsewhere), then the GIF: stopped mid-GIF, the GIF's directory is as before."""

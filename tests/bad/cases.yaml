@@ -7,7 +7,6 @@
 #   code:    the exit code: 1 for a bad file or value, 2 for a usage error (typer's).
 #   expect:  substrings of the one "wheelsim: error:" line (code 1) or of stderr (code 2):
 #            the file or option, the field path and, where known, FILE:LINE.
-#   needs:   run  -> skipped while the run command does not exist.
 #   make:    big (a 30 MB {tmp}/big.yaml), file ({tmp}/file, a regular file whose content
 #            must be unchanged afterwards), fifo ({tmp}/fifo, a named pipe nobody writes).
 #   subprocess: true -> through the installed script rather than main() in-process.
@@ -90,8 +89,8 @@
 - {id: name-dotdot, args: [matrix, "{bad}/robots/name_dotdot.yaml"], code: 1, expect: ["name_dotdot.yaml:1: name:", "'..'", "plain name"]}
 - {id: wheel-name-with-space, args: [info, "{bad}/robots/wheel_name_space.yaml"], code: 1, expect: ["wheel_name_space.yaml:5: wheels[2].name:", "'rear right'"]}
 - {id: bad-robot-through-inverse, args: [inverse, "{bad}/robots/phi_90.yaml", --twist, "0,0,0"], code: 1, expect: ["phi_90.yaml:5: wheels[2].phi:"]}
-- {id: bad-robot-through-run, args: [run, "{bad}/robots/phi_rad_half_pi.yaml", --omega, "1,1", --out, "{out}"], code: 1, expect: ["phi_rad_half_pi.yaml:5: wheels[1].phi:"], needs: run}
-- {id: robot-directory-through-run, args: [run, "{bad}", --omega, "1", --out, "{out}"], code: 1, expect: ["directory"], needs: run}
+- {id: bad-robot-through-run, args: [run, "{bad}/robots/phi_rad_half_pi.yaml", --omega, "1,1", --out, "{out}"], code: 1, expect: ["phi_rad_half_pi.yaml:5: wheels[1].phi:"]}
+- {id: robot-directory-through-run, args: [run, "{bad}", --omega, "1", --out, "{out}"], code: 1, expect: ["directory"]}
 
 # ---- options of matrix / inverse / info ----------------------------------------------------
 - {id: twist-count, args: [inverse, "{robots}/mecanum.yaml", --twist, "1,2"], code: 1, expect: ["--twist", "expected 3"]}
@@ -110,73 +109,73 @@
 - {id: unknown-command, args: [simulate, "{robots}/mecanum.yaml"], code: 2, expect: ["simulate"]}
 
 # ---- run: wheel-speed options --------------------------------------------------------------
-- {id: omega-count, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,-1.5,1.5", --out, "{out}"], code: 1, expect: ["--omega", "4"], needs: run, subprocess: true}
-- {id: omega-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,x,1.5,-1.5", --out, "{out}"], code: 1, expect: ["--omega", "'x'"], needs: run}
-- {id: omega-nan, args: [run, "{robots}/mecanum.yaml", --omega, "nan,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "finite"], needs: run}
-- {id: omega-empty, args: [run, "{robots}/mecanum.yaml", --omega, "", --out, "{out}"], code: 1, expect: ["--omega"], needs: run}
-- {id: omega-overflows-pose, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1e308,-1e308,1e308", --out, "{out}"], code: 1, expect: ["--omega"], needs: run}
-- {id: run-twist-count, args: [run, "{robots}/mecanum.yaml", --twist, "0.1,0", --out, "{out}"], code: 1, expect: ["--twist", "3"], needs: run}
-- {id: run-twist-impossible, args: [run, "{robots}/differential.yaml", --twist, "0,0.3,0", --out, "{out}"], code: 1, expect: ["--twist", "lateral v"], needs: run}
-- {id: initial-count, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --initial, "1,2", --out, "{out}"], code: 1, expect: ["--initial", "3"], needs: run}
-- {id: initial-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --initial, "0,0,north", --out, "{out}"], code: 1, expect: ["--initial", "'north'"], needs: run}
+- {id: omega-count, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,-1.5,1.5", --out, "{out}"], code: 1, expect: ["--omega", "4"], subprocess: true}
+- {id: omega-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,x,1.5,-1.5", --out, "{out}"], code: 1, expect: ["--omega", "'x'"]}
+- {id: omega-nan, args: [run, "{robots}/mecanum.yaml", --omega, "nan,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "finite"]}
+- {id: omega-empty, args: [run, "{robots}/mecanum.yaml", --omega, "", --out, "{out}"], code: 1, expect: ["--omega"]}
+- {id: omega-overflows-pose, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1e308,-1e308,1e308", --out, "{out}"], code: 1, expect: ["--omega"]}
+- {id: run-twist-count, args: [run, "{robots}/mecanum.yaml", --twist, "0.1,0", --out, "{out}"], code: 1, expect: ["--twist", "3"]}
+- {id: run-twist-impossible, args: [run, "{robots}/differential.yaml", --twist, "0,0.3,0", --out, "{out}"], code: 1, expect: ["--twist", "lateral v"]}
+- {id: initial-count, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --initial, "1,2", --out, "{out}"], code: 1, expect: ["--initial", "3"]}
+- {id: initial-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --initial, "0,0,north", --out, "{out}"], code: 1, expect: ["--initial", "'north'"]}
 
 # ---- run: time grid ------------------------------------------------------------------------
-- {id: dt-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "0", --out, "{out}"], code: 1, expect: ["--dt"], needs: run, subprocess: true}
-- {id: dt-negative, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "-0.1", --out, "{out}"], code: 1, expect: ["--dt"], needs: run}
-- {id: dt-nan, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "nan", --out, "{out}"], code: 1, expect: ["--dt"], needs: run}
-- {id: dt-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "fast", --out, "{out}"], code: 2, expect: ["--dt"], needs: run}
-- {id: duration-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "0", --out, "{out}"], code: 1, expect: ["--duration"], needs: run}
-- {id: duration-negative, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "-5", --out, "{out}"], code: 1, expect: ["--duration"], needs: run}
-- {id: duration-infinite, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "inf", --out, "{out}"], code: 1, expect: ["--duration"], needs: run}
-- {id: duration-off-grid, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1.05", --dt, "0.1", --out, "{out}"], code: 1, expect: ["--duration", "whole number of steps"], needs: run}
-- {id: steps-too-many, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e6", --dt, "1e-6", --out, "{out}"], code: 1, expect: ["1,000,000,000,000 steps"], needs: run, subprocess: true}
-- {id: steps-overflow, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e308", --dt, "1e-308", --out, "{out}"], code: 1, expect: ["--dt", "overflow"], needs: run}
+- {id: dt-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "0", --out, "{out}"], code: 1, expect: ["--dt"], subprocess: true}
+- {id: dt-negative, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "-0.1", --out, "{out}"], code: 1, expect: ["--dt"]}
+- {id: dt-nan, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "nan", --out, "{out}"], code: 1, expect: ["--dt"]}
+- {id: dt-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "fast", --out, "{out}"], code: 2, expect: ["--dt"]}
+- {id: duration-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "0", --out, "{out}"], code: 1, expect: ["--duration"]}
+- {id: duration-negative, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "-5", --out, "{out}"], code: 1, expect: ["--duration"]}
+- {id: duration-infinite, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "inf", --out, "{out}"], code: 1, expect: ["--duration"]}
+- {id: duration-off-grid, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1.05", --dt, "0.1", --out, "{out}"], code: 1, expect: ["--duration", "whole number of steps"]}
+- {id: steps-too-many, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e6", --dt, "1e-6", --out, "{out}"], code: 1, expect: ["1,000,000,000,000 steps"], subprocess: true}
+- {id: steps-overflow, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e308", --dt, "1e-308", --out, "{out}"], code: 1, expect: ["--dt", "overflow"]}
 
 # ---- run: schedule files -------------------------------------------------------------------
-- {id: schedule-missing, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/no_such.yaml", --out, "{out}"], code: 1, expect: ["no_such.yaml", "not found"], needs: run}
-- {id: schedule-directory, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules", --out, "{out}"], code: 1, expect: ["schedules", "directory"], needs: run}
-- {id: schedule-empty, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "empty"], needs: run}
-- {id: schedule-negative-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/negative_duration.yaml", --out, "{out}"], code: 1, expect: ["negative_duration.yaml:3: segments[1].duration:", "positive"], needs: run, subprocess: true}
-- {id: schedule-zero-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/zero_duration.yaml", --out, "{out}"], code: 1, expect: ["zero_duration.yaml:1: segments[0].duration:"], needs: run}
-- {id: schedule-duration-string, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/duration_string.yaml", --out, "{out}"], code: 1, expect: ["duration_string.yaml:1: segments[0].duration:", "'2 s'"], needs: run}
-- {id: schedule-off-grid, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/off_grid.yaml", --dt, "0.1", --out, "{out}"], code: 1, expect: ["off_grid.yaml:2: segments[1].duration:", "whole number of steps"], needs: run}
-- {id: schedule-omega-count, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_count.yaml", --out, "{out}"], code: 1, expect: ["omega_count.yaml:2: segments[1].omega:", "4"], needs: run}
-- {id: schedule-omega-not-number, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_not_number.yaml", --out, "{out}"], code: 1, expect: ["omega_not_number.yaml:1: segments[0].omega[1]:", "'fast'"], needs: run}
-- {id: schedule-omega-and-twist, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/both_omega_twist.yaml", --out, "{out}"], code: 1, expect: ["both_omega_twist.yaml:1: segments[0]:", "not both"], needs: run}
-- {id: schedule-unknown-key, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/unknown_key.yaml", --out, "{out}"], code: 1, expect: ["unknown_key.yaml:2: segments[1].time:", "did you mean 'duration'?"], needs: run}
-- {id: schedule-not-a-list, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/not_a_list.yaml", --out, "{out}"], code: 1, expect: ["not_a_list.yaml:1:", "duration"], needs: run}
-- {id: schedule-alias-bomb, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/alias_bomb.yaml", --out, "{out}"], code: 1, expect: ["alias_bomb.yaml", "values"], needs: run}
-- {id: schedule-python-tag, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/python_tag.yaml", --out, "{out}"], code: 1, expect: ["python_tag.yaml:1:", "not allowed"], needs: run}
-- {id: schedule-twist-impossible, args: [run, "{robots}/differential.yaml", --schedule, "{bad}/schedules/twist_infeasible.yaml", --out, "{out}"], code: 1, expect: ["twist_infeasible.yaml:3: segments[1]", "lateral v"], needs: run}
-- {id: csv-times-backwards, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/backwards.csv", --out, "{out}"], code: 1, expect: ["backwards.csv:4: t:", "increas"], needs: run, subprocess: true}
-- {id: csv-time-repeated, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/repeated_time.csv", --out, "{out}"], code: 1, expect: ["repeated_time.csv:4: t:", "increas"], needs: run}
-- {id: csv-negative-time, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/negative_time.csv", --out, "{out}"], code: 1, expect: ["negative_time.csv:2: t:"], needs: run}
-- {id: csv-unknown-wheel, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/unknown_wheel.csv", --out, "{out}"], code: 1, expect: ["unknown_wheel.csv:1:", "front_rigth"], needs: run}
-- {id: csv-missing-wheel, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/missing_wheel.csv", --out, "{out}"], code: 1, expect: ["missing_wheel.csv:1:", "front_right"], needs: run}
-- {id: csv-not-number, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/not_number.csv", --out, "{out}"], code: 1, expect: ["not_number.csv:3: rear_left:", "'x'"], needs: run}
-- {id: csv-nan, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/nan.csv", --out, "{out}"], code: 1, expect: ["nan.csv:3: rear_left:", "finite"], needs: run}
-- {id: csv-ragged-row, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/ragged.csv", --out, "{out}"], code: 1, expect: ["ragged.csv:3:", "columns"], needs: run}
-- {id: csv-no-time-column, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/no_time_column.csv", --out, "{out}"], code: 1, expect: ["no_time_column.csv:1: t:"], needs: run}
-- {id: csv-one-row, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/one_row.csv", --out, "{out}"], code: 1, expect: ["one_row.csv:2:", "two rows"], needs: run}
+- {id: schedule-missing, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/no_such.yaml", --out, "{out}"], code: 1, expect: ["no_such.yaml", "not found"]}
+- {id: schedule-directory, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules", --out, "{out}"], code: 1, expect: ["schedules", "directory"]}
+- {id: schedule-empty, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "empty"]}
+- {id: schedule-negative-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/negative_duration.yaml", --out, "{out}"], code: 1, expect: ["negative_duration.yaml:3: segments[1].duration:", "positive"], subprocess: true}
+- {id: schedule-zero-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/zero_duration.yaml", --out, "{out}"], code: 1, expect: ["zero_duration.yaml:1: segments[0].duration:"]}
+- {id: schedule-duration-string, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/duration_string.yaml", --out, "{out}"], code: 1, expect: ["duration_string.yaml:1: segments[0].duration:", "'2 s'"]}
+- {id: schedule-off-grid, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/off_grid.yaml", --dt, "0.1", --out, "{out}"], code: 1, expect: ["off_grid.yaml:2: segments[1].duration:", "whole number of steps"]}
+- {id: schedule-omega-count, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_count.yaml", --out, "{out}"], code: 1, expect: ["omega_count.yaml:2: segments[1].omega:", "4"]}
+- {id: schedule-omega-not-number, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_not_number.yaml", --out, "{out}"], code: 1, expect: ["omega_not_number.yaml:1: segments[0].omega[1]:", "'fast'"]}
+- {id: schedule-omega-and-twist, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/both_omega_twist.yaml", --out, "{out}"], code: 1, expect: ["both_omega_twist.yaml:1: segments[0]:", "not both"]}
+- {id: schedule-unknown-key, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/unknown_key.yaml", --out, "{out}"], code: 1, expect: ["unknown_key.yaml:2: segments[1].time:", "did you mean 'duration'?"]}
+- {id: schedule-not-a-list, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/not_a_list.yaml", --out, "{out}"], code: 1, expect: ["not_a_list.yaml:1:", "duration"]}
+- {id: schedule-alias-bomb, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/alias_bomb.yaml", --out, "{out}"], code: 1, expect: ["alias_bomb.yaml", "values"]}
+- {id: schedule-python-tag, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/python_tag.yaml", --out, "{out}"], code: 1, expect: ["python_tag.yaml:1:", "not allowed"]}
+- {id: schedule-twist-impossible, args: [run, "{robots}/differential.yaml", --schedule, "{bad}/schedules/twist_infeasible.yaml", --out, "{out}"], code: 1, expect: ["twist_infeasible.yaml:3: segments[1]", "lateral v"]}
+- {id: csv-times-backwards, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/backwards.csv", --out, "{out}"], code: 1, expect: ["backwards.csv:4: t:", "increas"], subprocess: true}
+- {id: csv-time-repeated, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/repeated_time.csv", --out, "{out}"], code: 1, expect: ["repeated_time.csv:4: t:", "increas"]}
+- {id: csv-negative-time, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/negative_time.csv", --out, "{out}"], code: 1, expect: ["negative_time.csv:2: t:"]}
+- {id: csv-unknown-wheel, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/unknown_wheel.csv", --out, "{out}"], code: 1, expect: ["unknown_wheel.csv:1:", "front_rigth"]}
+- {id: csv-missing-wheel, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/missing_wheel.csv", --out, "{out}"], code: 1, expect: ["missing_wheel.csv:1:", "front_right"]}
+- {id: csv-not-number, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/not_number.csv", --out, "{out}"], code: 1, expect: ["not_number.csv:3: rear_left:", "'x'"]}
+- {id: csv-nan, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/nan.csv", --out, "{out}"], code: 1, expect: ["nan.csv:3: rear_left:", "finite"]}
+- {id: csv-ragged-row, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/ragged.csv", --out, "{out}"], code: 1, expect: ["ragged.csv:3:", "columns"]}
+- {id: csv-no-time-column, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/no_time_column.csv", --out, "{out}"], code: 1, expect: ["no_time_column.csv:1: t:"]}
+- {id: csv-one-row, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/one_row.csv", --out, "{out}"], code: 1, expect: ["one_row.csv:2:", "two rows"]}
 
 # ---- run: outputs --------------------------------------------------------------------------
-- {id: out-is-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "{tmp}/file"], code: 1, expect: ["file", "not a directory"], make: file, needs: run, subprocess: true}
-- {id: out-under-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "{tmp}/file/out"], code: 1, expect: ["file/out"], make: file, needs: run}
-- {id: out-in-proc, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "/proc/wheelsim-out"], code: 1, expect: ["/proc/wheelsim-out"], needs: run}
-- {id: csv-is-a-directory, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}"], code: 1, expect: ["directory"], needs: run}
-- {id: csv-under-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}/file/run.csv"], code: 1, expect: ["file", "not a directory"], make: file, needs: run}
+- {id: out-is-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "{tmp}/file"], code: 1, expect: ["file", "not a directory"], make: file, subprocess: true}
+- {id: out-under-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "{tmp}/file/out"], code: 1, expect: ["file/out"], make: file}
+- {id: out-in-proc, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --out, "/proc/wheelsim-out"], code: 1, expect: ["/proc/wheelsim-out"]}
+- {id: csv-is-a-directory, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}"], code: 1, expect: ["directory"]}
+- {id: csv-under-a-file, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --csv, "{tmp}/file/run.csv"], code: 1, expect: ["file", "not a directory"], make: file}
 
 # ---- issue 10: numbers YAML 1.1 reads differently, overflows, clashes, non-regular files -----
 - {id: yaml11-octal-phi, args: [info, "{bad}/robots/phi_octal.yaml"], code: 1, expect: ["phi_octal.yaml:5: wheels[2].phi:", "octal (37)", "did you mean 45?"]}
 - {id: yaml11-octal-010, args: [matrix, "{bad}/robots/theta_octal.yaml"], code: 1, expect: ["theta_octal.yaml:5: wheels[2].theta:", "octal (8)", "did you mean 10?"]}
 - {id: yaml11-sexagesimal, args: [info, "{bad}/robots/theta_sexagesimal.yaml"], code: 1, expect: ["theta_sexagesimal.yaml:5: wheels[2].theta:", "base-60", "(90)"]}
 - {id: yaml11-binary, args: [info, "{bad}/robots/phi_binary.yaml"], code: 1, expect: ["phi_binary.yaml:5: wheels[2].phi:", "binary", "(3)"]}
-- {id: yaml11-octal-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/duration_octal.yaml", --out, "{out}"], code: 1, expect: ["duration_octal.yaml:1: [0].duration:", "octal (8)", "did you mean 10?"], needs: run}
-- {id: schedule-integer-400-digits, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_400_digits.yaml", --out, "{out}"], code: 1, expect: ["omega_400_digits.yaml:2: [1].omega[3]:", "too large"], needs: run, subprocess: true}
+- {id: yaml11-octal-duration, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/duration_octal.yaml", --out, "{out}"], code: 1, expect: ["duration_octal.yaml:1: [0].duration:", "octal (8)", "did you mean 10?"]}
+- {id: schedule-integer-400-digits, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/omega_400_digits.yaml", --out, "{out}"], code: 1, expect: ["omega_400_digits.yaml:2: [1].omega[3]:", "too large"], subprocess: true}
 - {id: skid-icr-span-1e-300, args: [info, "{bad}/robots/skid_span_tiny.yaml"], code: 1, expect: ["skid_span_tiny.yaml:2: skid.y_left:", "1e-300", "apart"]}
-- {id: skid-icr-span-denormal, args: [run, "{bad}/robots/skid_span_denormal.yaml", --omega, "1,1,1,1", --out, "{out}"], code: 1, expect: ["skid_span_denormal.yaml:2: skid.y_left:", "5e-324"], needs: run, subprocess: true}
+- {id: skid-icr-span-denormal, args: [run, "{bad}/robots/skid_span_denormal.yaml", --omega, "1,1,1,1", --out, "{out}"], code: 1, expect: ["skid_span_denormal.yaml:2: skid.y_left:", "5e-324"], subprocess: true}
 - {id: wheel-name-is-a-steer-column, args: [info, "{bad}/robots/steer_name_clash.yaml"], code: 1, expect: ["steer_name_clash.yaml:4: wheels[1].name:", "'steer_fl'", "'fl'"]}
-- {id: schedule-empty-says-schedule, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "a schedule is a list of segments"], needs: run}
+- {id: schedule-empty-says-schedule, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "a schedule is a list of segments"]}
 - {id: robot-is-a-fifo, args: [info, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
-- {id: schedule-is-a-fifo, args: [run, "{robots}/mecanum.yaml", --schedule, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, needs: run}
-- {id: omega-overflows-heading, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"], needs: run}
+- {id: schedule-is-a-fifo, args: [run, "{robots}/mecanum.yaml", --schedule, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file"], make: fifo}
+- {id: omega-overflows-heading, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"]}
