@@ -5,14 +5,15 @@ this file checks the *poses* that the published odometry tests assert, so that t
 rows, the least-squares forward kinematics and the exact SE(2) integrator are tested
 together against numbers that did not come from wheelsim.
 
-Every case converts its source to our convention (DESIGN.md section 2): body x forward,
+Every case converts its source to our convention (docs/design.md, Conventions): body x forward,
 y left, yaw counter-clockwise positive, SI units, wheel speeds in rad/s, wheels in the
 order of the ``wheels:`` list. Expected values are the source's own numbers (or the
 closed form its code evaluates, written out here from the source, never from wheelsim).
 Where the source itself is exact we compare to 1e-8; where it is rounded we use the
 source's own tolerance and say why. Sources were read in the stored copies of
 ros-controls/ros2_controllers and wpilibsuite/allwpilib; Modern Robotics values are quoted
-through public capstone implementations (see /tmp/research/published.md section 7).
+through public capstone implementations. docs/provenance.md gives each number's file, commit
+and line.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def pose_close(traj, expected, atol: float) -> None:
 # Modern Robotics (Lynch & Park), ch. 13: KUKA youBot ------------------------------------------
 
 # r = 0.0475, l = 0.47/2, w = 0.3/2; wheels 1 FL gamma -45, 2 FR +45, 3 RR -45, 4 RL +45, all
-# beta = 0 (MR's beta is our theta, its gamma our phi, same sign; published.md section 7).
+# beta = 0 (MR's beta is our theta, its gamma our phi, same sign; docs/provenance.md).
 YOUBOT = parse_robot("""\
 name: youbot
 wheels:
@@ -211,7 +212,7 @@ def test_ros2_tricycle_consistent_speeds() -> None:
 
     The published case feeds equal rear speeds (1, 1) with 0.1 rad of steer, which no
     rolling tricycle can do; ROS trusts the steer angle, our least squares weighs the
-    contradiction, so that case is not a wheel-only golden value (published.md section 3).
+    contradiction, so that case is not a wheel-only golden value (docs/provenance.md).
     Instead the rear speeds are the ones ROS's own get_commands(v 1, steer 0.1) produces,
     Wr, Wl = 1 +- 0.5 tan(0.1). Fed back to ROS's update_from_velocity(right, left, steer,
     dt), get_linear_velocity_double_traction_axle gives exactly v = 1 and w = tan(0.1), so
@@ -299,8 +300,8 @@ def test_wpilib_swerve_90_degree_turn_published_deltas() -> None:
     update, deltas (18.85 @ 90, 42.15 @ 26.565, 18.85 @ -90, 42.15 @ -26.565) with the gyro
     at 90 deg give (12, 12, 90 deg) to 0.01.
 
-    WPILib takes the heading from the gyro; the research notes mark this case wheel-only
-    golden because the wheels' own d(theta) is pi/2 too. The deltas are rounded to 4
+    WPILib takes the heading from the gyro; this case is still a wheel-only golden value
+    because the wheels' own d(theta) is pi/2 too. The deltas are rounded to 4
     digits, so the source is only good to its 0.01 (m and deg): compared at that.
     """
     traj = simulate(wpilib_swerve((90.0, 26.565, -90.0, -26.565)),
@@ -346,7 +347,7 @@ def test_wpilib_mecanum_two_iterations() -> None:
     0.01; equal wheel distances are a pure forward move, so the case is exact).
 
     Conversion: wheels FL (12, 12), FR (12, -12), RL (-12, 12), RR (-12, -12), order
-    FL FR RL RR, rollers FL -45, FR +45, RL +45, RR -45 (published.md section 4), a = 1 so
+    FL FR RL RR, rollers FL -45, FR +45, RL +45, RR -45 (docs/provenance.md), a = 1 so
     0.3536 m in 1 s is 0.3536 rad/s. test90degreeTurn is left out on purpose: its deltas
     only reach 90 deg through the gyro (the wheels alone turn 1.1107 rad), so it is not a
     wheel-only golden value.
