@@ -23,7 +23,7 @@ test: $(READY)
 
 ## make lint: ruff and mypy (strict on wheelsim/)
 lint: $(READY)
-	$(BIN)/ruff check wheelsim wheelsim_start.py bench
+	$(BIN)/ruff check wheelsim wheelsim_start.py tests bench
 	$(BIN)/mypy
 
 ## make golden: rewrite tests/golden/ from the current CLI (review the diff like code)

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from wheelsim.model.robotfile import load_robot
-from wheelsim.odometry.deadreckon import dead_reckon
-from wheelsim.odometry.logfile import read_log
 
 from tests.cli_helpers import ROBOTS
 from tests.test_odometry_inputs import run_main
+from wheelsim.model.robotfile import load_robot
+from wheelsim.odometry.deadreckon import dead_reckon
+from wheelsim.odometry.logfile import read_log
 
 
 def _angle_log(path: Path, run_csv: Path, robot: str, jitter: bool = False) -> np.ndarray:

@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+
+from tests.cli_helpers import ROBOTS
+from tests.test_odometry_inputs import assert_refused, run_main
 from wheelsim.model.robotfile import load_robot, parse_robot
 from wheelsim.odometry.drift import Study, blocks_of, combine, run_blocks
 from wheelsim.odometry.errorfile import parse_errors
 from wheelsim.odometry.propagate import predicted_covariance
-
-from tests.cli_helpers import ROBOTS
-from tests.test_odometry_inputs import assert_refused, run_main
 
 TRACK, RADIUS = 0.5, 0.1
 DIFF = parse_robot(f"name: d\nwheels:\n  - {{name: left, a: {RADIUS}, dx: 0, dy: {TRACK / 2}}}\n"

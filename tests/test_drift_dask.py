@@ -8,13 +8,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from wheelsim.odometry.distribute import run_study
-from wheelsim.odometry.drift import Study
-from wheelsim.odometry.errorfile import parse_errors
 
 from tests.cli_helpers import ROBOTS
 from tests.test_drift import DIFF
 from tests.test_odometry_inputs import assert_refused, run_main
+from wheelsim.odometry.distribute import run_study
+from wheelsim.odometry.drift import Study
+from wheelsim.odometry.errorfile import parse_errors
 
 
 def test_local_cluster_gives_the_in_process_numbers() -> None:

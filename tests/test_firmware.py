@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from wheelsim.cli.report import c_identifier
 
 from tests.cli_helpers import ROBOTS, wheelsim
+from wheelsim.cli.report import c_identifier
 
 CC = shutil.which("cc")
 needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (cc) on this machine")

@@ -13,12 +13,12 @@ from typing import Any
 
 import numpy as np
 import pytest
+
+from tests.cli_helpers import ROBOTS
 from wheelsim.errors import ErrorFileError, LogFileError
 from wheelsim.model.robotfile import load_robot
 from wheelsim.odometry.errorfile import load_errors, parse_errors
 from wheelsim.odometry.logfile import read_log
-
-from tests.cli_helpers import ROBOTS
 
 
 def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:

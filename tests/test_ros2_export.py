@@ -16,8 +16,9 @@ import sys
 
 import numpy as np
 import pytest
-import wheelsim
 import yaml
+
+import wheelsim
 from wheelsim.bridges.ros2 import export_ros2, to_yaml
 from wheelsim.errors import ExportError
 
