@@ -2,7 +2,7 @@
 # matrices have it: a = 0.3 m, wheels 2d = 0.4 m apart across and 2l = 0.6 m along.
 # Wheel order (matrix rows, --omega, CSV columns) follows the seed's matrices, which place the
 # wheels at (l, d), (-l, d), (-l, -d), (l, -d): front-left, rear-left, rear-right, front-right
-# (its prose numbers them differently; see DESIGN.md "Seed notes").
+# (its prose numbers them differently; see docs/design.md on the seed).
 # Roller angles +45, -45, +45, -45 in that order give a yaw column of +-(l - d)/a: this robot
 # turns weakly (scaled condition number 3.6) and would be singular in yaw if l = d. See
 # mecanum_x.yaml for the standard X layout.

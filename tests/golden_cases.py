@@ -38,7 +38,7 @@ RUNS: list[tuple[str, str]] = [
     ("omni3_spiral", "robots/omni3.yaml --twist 0.1,0,0.5"),
     ("omni4_fight", "robots/omni4.yaml --omega 2,1,0,1 --duration 3"),
     ("skid_steer_turn", "robots/skid_steer.yaml --omega 1,1,2,2"),
-    # wheel types (DESIGN.md section 11)
+    # wheel types (docs/design.md, "The model")
     ("car_turn", "robots/car.yaml --schedule schedules/car_turn.yaml"),
     ("car_twist", "robots/car.yaml --twist 0.5,0,0.5 --duration 4"),
     ("swerve_square", "robots/swerve.yaml --schedule schedules/swerve_square.yaml"),

@@ -2,7 +2,7 @@
 
 References here never come from wheelsim itself: the textbook circular arc of a constant
 twist, a literal Python transcription of the seed's MATLAB loop, a step-by-step SE(2) loop
-written with DESIGN.md's (sin th / th, (1 - cos th) / th) form, and Gauss-Legendre
+written with the (sin th / th, (1 - cos th) / th) form of the SE(2) step, and Gauss-Legendre
 quadrature of x' = u cos psi - v sin psi with psi known in closed form.
 """
 
@@ -69,7 +69,8 @@ def seed_loop(twists, dt, initial):
 
 
 def se2_loop(twists, dt, initial):
-    """Exact held-twist stepping, one step at a time, with DESIGN.md section 4's formula."""
+    """Exact held-twist stepping, one step at a time: the body displacement (dt u sin th/th - dt v (1-cos th)/th,
+    dt u (1-cos th)/th + dt v sin th/th) with th = r dt, rotated by psi_k."""
     x, y, psi = initial
     out = [[x, y, psi]]
     for u, v, r in twists:

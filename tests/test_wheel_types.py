@@ -1,4 +1,4 @@
-"""Fixed, steered and castor wheels (DESIGN.md section 11) against hand derivations and
+"""Fixed, steered and castor wheels (docs/design.md, "The model") against hand derivations and
 closed forms: Ackermann angles, swerve modules tangent to their circle, the flip rule, a
 skid-steer's least-squares turn rate, an offset axle's sideways motion, mobility classes."""
 

@@ -1,5 +1,5 @@
 """``wheelsim odometry``, ``drift``, ``umbmark``, ``calibrate``: odometry from encoders, its
-drift, and the parameters that make it drift less (DESIGN.md section 15)."""
+drift, and the parameters that make it drift less."""
 
 from __future__ import annotations
 

@@ -45,7 +45,7 @@ def _fmt(x: float) -> str:
 
 
 def matrix_dict(kin: Kinematics) -> dict[str, Any]:
-    """The ``matrix --json`` document (DESIGN.md section 6)."""
+    """The ``matrix --json`` document (its keys are what scripts rely on; README, Outputs)."""
     return {"robot": kin.robot, "wheels": list(kin.wheels), "columns": list(AXES),
             "M": kin.M.tolist(), "W": kin.W.tolist()}
 

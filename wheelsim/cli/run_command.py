@@ -219,7 +219,7 @@ def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
 
 
 def summary_dict(traj: Trajectory, files: dict[str, str | None]) -> dict[str, object]:
-    """The ``run`` JSON of DESIGN.md section 6 (and a few extra keys)."""
+    """The ``run`` JSON: the keys scripts rely on (README, Outputs) and a few extra."""
     return {
         "robot": traj.robot,
         "final_time": float(traj.t[-1]),
