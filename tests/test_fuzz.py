@@ -47,7 +47,7 @@ def fast(examples: int) -> settings:
 
 WHEEL_KEYS = ["name", "type", "driven", "a", "theta", "dx", "dy", "phi", "d", "width"]
 ROBOT_KEYS = ["name", "description", "angle_unit", "body", "wheels"]
-UNKNOWN_KEYS = ["radius", "x", "wheel", "units"]  # near misses, added to one document or wheel in four
+UNKNOWN_KEYS = ["radius", "x", "wheel", "units"]  # near misses, added to one document in four
 
 numbers = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
@@ -87,7 +87,6 @@ def _sound_or_fuzz(draw: Any, sound: Any) -> Any:
 def wheels(draw: Any) -> dict[str, Any]:
     """A wheel that is often right: known keys with mostly sound values, sometimes odd ones."""
     keys = draw(st.lists(st.sampled_from(WHEEL_KEYS), unique=True, max_size=6))
-    keys += [] if draw(MOSTLY) else [draw(st.sampled_from(UNKNOWN_KEYS))]
     wheel: dict[str, Any] = {"name": draw(st.sampled_from(["w0", "w1", "w2", "left", "right", "w0"]))}
     wheel.update({"a": 0.1, "dx": draw(st.floats(-1, 1)), "dy": draw(st.floats(-1, 1))})
     for key in keys:
@@ -99,15 +98,16 @@ def wheels(draw: Any) -> dict[str, Any]:
 
 @st.composite
 def robot_documents(draw: Any) -> Any:
-    wheel_list = draw(st.lists(wheels(), min_size=0, max_size=5))
+    wheel_list = draw(st.lists(wheels(), min_size=0 if not draw(MOSTLY) else 1, max_size=5))
     if draw(MOSTLY):  # mostly distinct names, so that many documents are valid robots
         for i, wheel in enumerate(wheel_list):
             wheel["name"] = f"w{i}"
     doc: dict[str, Any] = {"name": "fuzz", "wheels": wheel_list}
-    keys = draw(st.lists(st.sampled_from(ROBOT_KEYS), unique=True, max_size=3))
-    keys += [] if draw(MOSTLY) else [draw(st.sampled_from(UNKNOWN_KEYS))]
-    for key in keys:
+    for key in draw(st.lists(st.sampled_from(ROBOT_KEYS), unique=True, max_size=3)):
         doc[key] = _sound_or_fuzz(draw, SOUND_ROBOT.get(key))
+    if not draw(MOSTLY):  # one near-miss key, in the document or in one of its wheels
+        target = draw(st.sampled_from([doc, *wheel_list]))
+        target[draw(st.sampled_from(UNKNOWN_KEYS))] = draw(scalars)
     return draw(st.one_of(st.just(doc), st.just(doc), st.just(doc), anything))
 
 
@@ -194,7 +194,7 @@ def test_random_robot_documents() -> None:
         robots.append(_check_robot_text(yaml.safe_dump(doc, allow_unicode=True)))
 
     one_document()
-    assert len(robots) == 70 and robots.count(True) >= 8, f"only {robots.count(True)} of {len(robots)} reached Kinematics"
+    assert len(robots) == 70 and robots.count(True) >= 14, f"only {robots.count(True)} of {len(robots)} reached Kinematics"
 
 
 @fast(40)
