@@ -8,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from wheelsim.model.robotfile import load_robot, robot_text
 
 from tests.cli_helpers import ROBOTS
 from tests.test_odometry_inputs import assert_refused, run_main
+from wheelsim.model.robotfile import load_robot, robot_text
 
 CASES = {
     # robot file: (true changes {wheel: {param: value}}, --fit, schedule)

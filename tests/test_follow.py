@@ -12,13 +12,13 @@ from pathlib import Path as FsPath
 
 import numpy as np
 import pytest
+
+from tests.cli_helpers import ROOT, assert_clean_refusal, wheelsim
 from wheelsim.errors import KinematicsError, PathFileError
 from wheelsim.follow.loop import _step, follow
 from wheelsim.follow.path import load_path, make_path
 from wheelsim.model.robotfile import parse_robot
 from wheelsim.output.csvfile import read_csv
-
-from tests.cli_helpers import ROOT, assert_clean_refusal, wheelsim
 
 DIFF = parse_robot("""\
 name: diff

@@ -16,7 +16,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "wheelsim"
 
-# In flow order. errors is a module every folder may use; the planned folders are placed
+# In flow order. errors is a module every folder may use; the folders still to come are placed
 # where docs/design.md puts them, so they can land without editing this list.
 LAYERS = ["errors", "model", "kinematics", "simulation", "odometry", "follow", "output", "pictures", "bridges", "cli"]
 NUMERIC = {"kinematics", "simulation"}

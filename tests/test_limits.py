@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
+from tests.cli_helpers import wheelsim
 from wheelsim.errors import RobotFileError
 from wheelsim.kinematics.drive import Drive
 from wheelsim.kinematics.limits import (
@@ -30,8 +32,6 @@ from wheelsim.kinematics.limits import (
 )
 from wheelsim.model.robot import Robot
 from wheelsim.model.robotfile import parse_robot
-
-from tests.cli_helpers import wheelsim
 
 
 def x_mecanum(a: float, l: float, d: float, w: float) -> Robot:

@@ -8,10 +8,10 @@ import math
 from pathlib import Path
 
 import pytest
-from wheelsim.model.robotfile import load_robot
 
 from tests.cli_helpers import ROBOTS
 from tests.test_odometry_inputs import assert_refused, run_main
+from wheelsim.model.robotfile import load_robot
 
 A, D = 0.3, 0.2  # robots/differential.yaml: radius, half track
 
