@@ -197,6 +197,17 @@ def test_random_robot_documents() -> None:
     assert len(robots) == 70 and robots.count(True) >= 14, f"only {robots.count(True)} of {len(robots)} reached Kinematics"
 
 
+@pytest.mark.parametrize("key", ["\n", " name", "", "\t", "a\u2028b"])
+def test_odd_keys_are_named_on_one_line(key: str) -> None:
+    """Found by the fuzzer: an unknown key '\\n' put a raw newline into the message's field."""
+    text = yaml.safe_dump({"name": "odd", "wheels": [{"name": "w", "a": 0.1, "dx": 0, "dy": 0}], key: 1})
+    with pytest.raises(WheelsimError) as info:
+        wheelsim.parse_robot(text, "odd.yaml")
+    message = str(info.value)
+    assert message.startswith("odd.yaml:") and "unknown key" in message
+    assert message.isprintable(), repr(message)
+
+
 @fast(40)
 @given(yaml_texts)
 def test_random_yaml_text(text: str) -> None:

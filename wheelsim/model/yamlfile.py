@@ -139,10 +139,19 @@ def line_of(lines: dict[Path, int], path: Path) -> int | None:
 
 
 def field_name(path: Path) -> str:
-    """``("wheels", 2, "phi")`` -> ``"wheels[2].phi"``."""
+    """``("wheels", 2, "phi")`` -> ``"wheels[2].phi"``.
+
+    A key that is not a plain printable word (a newline, blanks at either end, nothing) is
+    shown quoted, ``["\\n"]``, so a message stays one readable line.
+    """
     out = ""
     for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif not part or not part.isprintable() or part != part.strip():
+            out += f"[{part!r}]"
+        else:
+            out += f".{part}" if out else part
     return out
 
 
