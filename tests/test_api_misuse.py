@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import wheelsim
 from wheelsim import Kinematics, WheelsimError, simulate
 from wheelsim.simulation.integrate import integrate

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import wheelsim
+from tests.cli_helpers import ROBOTS
 from wheelsim import RobotBatch, simulate
 from wheelsim.errors import OptionError
 from wheelsim.kinematics.jacobian import Kinematics
-
-from tests.cli_helpers import ROBOTS
 
 
 def _perturbed(robot: wheelsim.Robot, size: int, seed: int = 3) -> RobotBatch:

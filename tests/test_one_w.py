@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import wheelsim
 from wheelsim import Kinematics, RobotBatch, analyze, simulate
 from wheelsim.kinematics.jacobian import least_squares_map

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from wheelsim.errors import KinematicsError, OptionError, ScheduleError, TrajectoryFileError
+from wheelsim.errors import KinematicsError, OptionError, TrajectoryFileError
 from wheelsim.output.csvfile import read_csv, write_csv
 from wheelsim.simulation.simulator import simulate
 
