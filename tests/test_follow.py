@@ -1,4 +1,4 @@
-"""``wheelsim follow``: controllers, limits in the loop, paths (DESIGN.md section 14).
+"""``wheelsim follow``: controllers, limits in the loop, paths.
 
 Geometry is checked against the path itself (distance from a circle's centre, from a
 square's sides), computed here, not against the controller's own cross-track numbers.

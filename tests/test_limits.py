@@ -1,4 +1,4 @@
-"""Motor limits and the achievable twist set (DESIGN.md section 13), against closed forms.
+"""Motor limits and the achievable twist set, against closed forms.
 
 Every expected number here is derived by hand in the test (or published: WPILib's tests of
 desaturateWheelSpeeds, see docs/provenance.md), never taken from the code's own output.

@@ -1,5 +1,5 @@
 """The closed loop: every control step a controller's twist, inverse kinematics with the motor
-limits, and one exact SE(2) step (DESIGN.md section 14).
+limits, and one exact SE(2) step (docs/design.md, Integration).
 
 Pure numpy and math; no I/O. Frames: poses (x, y, psi) in the ground frame I (m, m, rad),
 twists (u, v, r) in the body frame B. The loop is per step by nature (the next twist depends

@@ -1,7 +1,7 @@
 """Many robots of one layout at once: forward maps W (B, 3, n) and exact integration of
 per-step displacements (B, N, 3). Pure numpy, one array operation over the batch axis.
 
-The maps are the model of DESIGN.md sections 3 and 11 (rolling rows of the driven wheels,
+The maps are the model of docs/design.md (rolling rows of the driven wheels,
 sliding rows of fixed and steered wheels scaled by 1/a, least squares over all rows), built
 with the same row functions as :class:`~wheelsim.kinematics.jacobian.Kinematics`, for B
 parameter sets at once.

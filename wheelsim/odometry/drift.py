@@ -1,4 +1,4 @@
-"""The drift study: Monte Carlo of odometry error on the batch axis (DESIGN.md section 15).
+"""The drift study: Monte Carlo of odometry error on the batch axis (README, Odometry).
 
 Per run, in one array operation over a block of runs:
 

@@ -1,4 +1,4 @@
-"""The error file (DESIGN.md section 15): how a real robot differs from its file, and how its
+"""The error file (README, Odometry): how a real robot differs from its file, and how its
 encoders read.
 
     seed: 1

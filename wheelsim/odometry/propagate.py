@@ -38,7 +38,7 @@ def _step_jacobian(d: np.ndarray, psi: np.ndarray) -> np.ndarray:
     c = np.where(small, th / 2 - th**3 / 24, (1 - np.cos(safe)) / safe)  # (1 - cos th) / th
     ds = np.where(small, -th / 3 + th**3 / 30, (safe * np.cos(safe) - np.sin(safe)) / safe**2)
     dc = np.where(small, 0.5 - th**2 / 8, (safe * np.sin(safe) - (1 - np.cos(safe))) / safe**2)
-    # body-frame step (DESIGN.md section 4): (du s - dv c, du c + dv s)
+    # body-frame step of the exact integrator (docs/design.md, Integration): (du s - dv c, du c + dv s)
     body = np.zeros((len(d), 3, 3))
     body[:, 0, 0], body[:, 0, 1], body[:, 0, 2] = s, -c, du * ds - dv * dc
     body[:, 1, 0], body[:, 1, 1], body[:, 1, 2] = c, s, du * dc + dv * ds

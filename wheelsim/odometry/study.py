@@ -41,7 +41,7 @@ class DriftResult:
     nominal: np.ndarray
 
     def summary(self) -> dict[str, Any]:
-        """The JSON of DESIGN.md section 15 (and a few extra keys)."""
+        """The JSON document of the study (README, Odometry, lists its keys)."""
         cov = self.moments.cov[-1]
         return {
             "robot": self.robot,
