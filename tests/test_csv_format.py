@@ -7,6 +7,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
 from wheelsim.output import csvfile
 from wheelsim.output.csvfile import format_rows, format_rows_repr, read_csv, write_csv
 from wheelsim.simulation.trajectory import Trajectory

@@ -23,12 +23,12 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from wheelsim.errors import OutputError
-from wheelsim.output.outputset import OutputSet, clean_stale
 
 from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
 from tests.test_bad_inputs import run_main
 from tests.test_interrupt import interrupt_while_writing
+from wheelsim.errors import OutputError
+from wheelsim.output.outputset import OutputSet, clean_stale
 
 MECANUM = str(ROBOTS / "mecanum.yaml")
 OLD = {"mecanum.csv": b"t,x,y\n0,0,0\n# the previous run's CSV\n", "mecanum.png": b"\x89PNG previous picture\n",

@@ -47,8 +47,10 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def _source_modules() -> set[str]:
-    """Every module of the package on disk, as a path inside the wheel (walked, not listed by hand)."""
-    return {str(p.relative_to(ROOT)) for p in (ROOT / "wheelsim").rglob("*.py") if "__pycache__" not in p.parts}
+    """Every module of the package on disk, as a path inside the wheel (walked, not listed by hand),
+    and the top-level wheelsim*.py modules beside it (the script's entry point)."""
+    inside = {str(p.relative_to(ROOT)) for p in (ROOT / "wheelsim").rglob("*.py") if "__pycache__" not in p.parts}
+    return inside | {p.name for p in ROOT.glob("wheelsim*.py")}
 
 
 def test_wheel_holds_every_module_of_the_tree(wheel: Path) -> None:
@@ -60,7 +62,7 @@ def test_wheel_holds_every_module_of_the_tree(wheel: Path) -> None:
     assert modules <= names, sorted(modules - names)
     # and nothing but the package: no tests, robots or benchmarks shipped as top-level packages
     tops = {n.split("/")[0] for n in names if not n.startswith("wheelsim-")}
-    assert tops == {"wheelsim"}, tops
+    assert tops == {"wheelsim"} | {p.name for p in ROOT.glob("wheelsim*.py")}, tops
 
 
 def test_wheel_metadata_is_the_projects(wheel: Path) -> None:
@@ -71,7 +73,8 @@ def test_wheel_metadata_is_the_projects(wheel: Path) -> None:
         entry_points = z.read(info.replace("METADATA", "entry_points.txt")).decode()
         licence = [n for n in z.namelist() if n.endswith("LICENSE")]
     assert meta["Version"] == wheelsim.__version__  # the one version, read from wheelsim/__init__.py
-    assert re.search(r"^wheelsim = wheelsim\.cli:main$", entry_points, re.M), entry_points
+    (script,) = metadata.entry_points(group="console_scripts", name="wheelsim")  # as pyproject declares it
+    assert re.search(rf"^wheelsim = {re.escape(script.value)}$", entry_points, re.M), entry_points
     assert sorted(meta.get_all("Requires-Dist")) == sorted(declared)
     assert licence, "LICENSE is not in the wheel"
 
