@@ -14,8 +14,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-import wheelsim
 import yaml
+
+import wheelsim
 from wheelsim.bridges.ros2 import export_ros2
 from wheelsim.bridges.urdf import read_urdf, robot_yaml
 
@@ -208,6 +209,7 @@ def test_chains_of_fixed_joints_compose_in_order() -> None:
 def test_rpy_is_urdfs_fixed_axis_roll_pitch_yaw() -> None:
     """URDF's rpy is R = Rz(yaw) Ry(pitch) Rx(roll): scipy's extrinsic 'xyz' Euler angles."""
     from scipy.spatial.transform import Rotation
+
     from wheelsim.bridges.urdf import _origin
 
     class Pose:
