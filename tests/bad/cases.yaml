@@ -111,6 +111,7 @@
 # ---- run: wheel-speed options --------------------------------------------------------------
 - {id: omega-count, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,-1.5,1.5", --out, "{out}"], code: 1, expect: ["--omega", "4"], subprocess: true}
 - {id: omega-not-number, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,x,1.5,-1.5", --out, "{out}"], code: 1, expect: ["--omega", "'x'"]}
+- {id: every-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,-1.5,1.5,-1.5", --every, "0", --out, "{out}"], code: 1, expect: ["--every", "at least 1"]}
 - {id: omega-nan, args: [run, "{robots}/mecanum.yaml", --omega, "nan,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "finite"]}
 - {id: omega-empty, args: [run, "{robots}/mecanum.yaml", --omega, "", --out, "{out}"], code: 1, expect: ["--omega"]}
 - {id: omega-overflows-pose, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1e308,-1e308,1e308", --out, "{out}"], code: 1, expect: ["--omega"]}

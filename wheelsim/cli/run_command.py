@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 import typer
 
+from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
