@@ -17,8 +17,17 @@ demo: $(READY)
 	$(BIN)/wheelsim info robots/mecanum.yaml
 	$(BIN)/wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5 --out out
 
+# The browser test (tests/test_html.py) drives Debian's Chromium through its chromedriver:
+# installed with apt when missing and we are root (as CI is); without them that test fails
+# under CI and is skipped, saying why, elsewhere.
+BROWSER := /usr/bin/chromedriver
+$(BROWSER):
+	@if [ "$$(id -u)" = 0 ]; then \
+	  apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends chromium chromium-driver; \
+	else echo "make: not root, so not installing chromium chromium-driver (the browser test needs them)"; fi
+
 ## make test: the whole suite
-test: $(READY)
+test: $(READY) $(BROWSER)
 	$(BIN)/python -m pytest
 
 ## make lint: ruff and mypy (strict on wheelsim/)

@@ -283,3 +283,278 @@ def test_layout_png_draws_every_robot_type(tmp_path) -> None:
     for i, text in enumerate([MECANUM, CASTOR]):
         write_layout_png(parse_robot(text), tmp_path / f"{i}.png", size=(320, 320))
         assert Image.open(tmp_path / f"{i}.png").size == (320, 320)
+
+
+# -- decimation (issue 10: pictures whose cost does not grow with N) ---------------------
+
+def _distance_to_polyline(points: np.ndarray, line: np.ndarray) -> np.ndarray:
+    """Distance of each point (M, 2) to the nearest segment of ``line`` (K, 2), by brute force."""
+    a, b = line[:-1], line[1:]
+    if len(line) == 1:
+        return np.hypot(*(points - line[0]).T)
+    d = b - a
+    L2 = np.maximum((d ** 2).sum(axis=1), 1e-300)
+    p = points[:, None, :]
+    s = np.clip(((p - a) * d).sum(axis=2) / L2, 0.0, 1.0)
+    nearest = a + s[..., None] * d
+    return np.sqrt(((p - nearest) ** 2).sum(axis=2)).min(axis=1)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 3000), tol=st.sampled_from([0.25, 0.5, 2.0]),
+       kind=st.sampled_from(["walk", "circle", "jitter"]))
+def test_decimated_path_stays_within_its_pixel_bound(seed: int, n: int, tol: float, kind: str) -> None:
+    from wheelsim.pictures.decimate import path_rows
+
+    rng = np.random.default_rng(seed)
+    if kind == "walk":
+        px = np.cumsum(rng.normal(scale=rng.uniform(0.01, 3.0), size=(n, 2)), axis=0)
+    elif kind == "circle":
+        th = np.linspace(0, rng.uniform(1, 60), n)
+        px = 100 * np.stack([np.cos(th), np.sin(th)], axis=-1) + rng.normal(scale=0.05, size=(n, 2))
+    else:  # back and forth on a line: a path that doubles back must keep its turning points
+        px = np.stack([np.sin(np.linspace(0, rng.uniform(1, 200), n)) * 50, np.zeros(n)], axis=-1)
+    rows = path_rows(px, tol)
+    assert rows[0] == 0 and rows[-1] == n - 1 and np.all(np.diff(rows) > 0)
+    err = _distance_to_polyline(px, px[rows])
+    assert err.max() <= tol * (1 + 1e-9)
+
+
+def test_decimation_keeps_few_points_of_a_long_smooth_path() -> None:
+    from wheelsim.pictures.decimate import path_rows
+
+    th = np.linspace(0, 2 * np.pi, 200_001)
+    px = 200 * np.stack([np.cos(th), np.sin(th)], axis=-1)  # a 1257-pixel circle in 200,001 points
+    rows = path_rows(px, 0.5)
+    assert len(rows) < 200  # sagitta 0.5 px on r = 200 px: a chord every 0.14 rad, about 45 of them
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(5, 20000), columns=st.integers(1, 300))
+def test_column_decimation_keeps_every_columns_extremes(seed: int, n: int, columns: int) -> None:
+    from wheelsim.pictures.decimate import column_rows
+
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 10, n))
+    t[0], t[-1] = 0.0, 10.0
+    v = np.cumsum(rng.normal(size=(n, 2)), axis=0)
+    rows = column_rows(t, v, columns)
+    assert rows[0] == 0 and rows[-1] == n - 1 and np.all(np.diff(rows) > 0)
+    assert len(rows) <= max(4 * columns, 2 + 6 * columns + 2)
+    if n > 4 * columns:
+        col = np.minimum((t / 10 * columns).astype(int), columns - 1)
+        for c in np.unique(col):
+            full = v[col == c]
+            kept = v[rows][col[rows] == c]
+            np.testing.assert_array_equal(kept.min(axis=0), full.min(axis=0))
+            np.testing.assert_array_equal(kept.max(axis=0), full.max(axis=0))
+
+
+def test_extent_places_the_outline_at_a_bounded_number_of_poses(monkeypatch) -> None:
+    fp = draw.footprint(parse_robot(MECANUM))
+    n = 200_001
+    pose = np.zeros((n, 3))
+    pose[:, 0] = np.linspace(0, 10, n)
+    pose[:, 2] = np.linspace(0, 50, n)
+    seen: list[tuple[int, ...]] = []
+    real = draw.to_world
+
+    def spy(points, poses, per_pose=False):  # type: ignore[no-untyped-def]
+        out = real(points, poses, per_pose)
+        seen.append(out.shape)
+        return out
+
+    monkeypatch.setattr(draw, "to_world", spy)
+    box = draw.extent(fp, pose)
+    assert max(s[0] for s in seen) <= draw.EXTENT_SAMPLES + 4
+    # the robot turns while driving along x: its half-diagonal pokes out on every side
+    half = np.hypot(*np.max(np.abs(draw.outline_points(fp)), axis=0))
+    assert box[0] < -0.3 and box[1] > 10.3 and box[3] > 0.3 and box[1] <= 10 + half + 1e-9
+
+
+# -- defects of issue 10 -----------------------------------------------------------------
+
+def test_frames_longer_than_a_gif_can_hold_are_refused_with_a_speed_up() -> None:
+    t = np.linspace(0, 656, 11)
+    with pytest.raises(OptionError) as err:
+        plan_frames(t, max_frames=1, speed=1.0)  # one 656 s frame: over the 655.35 s a GIF can hold
+    assert "655.35" in str(err.value) and "--speed" in str(err.value)
+    plan = plan_frames(t, max_frames=1, speed=2.0)
+    assert plan.delays.tolist() == [32800]
+
+
+def test_long_runs_play_faster_by_default_and_say_so(tmp_path) -> None:
+    from wheelsim.pictures.animate import auto_speed
+
+    assert auto_speed(10) == 1.0 and auto_speed(60) == 1.0
+    assert auto_speed(600) == 10.0 and auto_speed(656) == 20.0 and auto_speed(3.3e5) == 10_000.0
+    traj, robot = closed_form(MECANUM, STRAFE, T=600.0, dt=1.0)
+    info = write_gif(traj, robot, tmp_path / "long.gif", size=SMALL, max_frames=30)
+    assert info.speed == 10.0 and info.speed_note and info.noteworthy
+    assert "10x faster" in info.describe()
+    frames, delays = frames_of((tmp_path / "long.gif").read_bytes())
+    assert len(frames) == 30 and sum(delays) == 60_000  # 600 s played in 60 s
+    fast = write_gif(traj, robot, tmp_path / "fast.gif", size=SMALL, max_frames=30, speed=100)
+    assert fast.speed_note is None and fast.delay_cs == 600
+
+
+def test_speed_plays_a_gif_faster_with_the_same_frames(tmp_path) -> None:
+    traj, robot = closed_form(MECANUM, STRAFE, T=4.0)
+    info = write_gif(traj, robot, tmp_path / "x4.gif", size=SMALL, speed=4)
+    frames, delays = frames_of((tmp_path / "x4.gif").read_bytes())
+    assert info.frames == len(frames) == 41 and sum(delays) == 1000  # 4 s played in 1 s
+    with pytest.raises(OptionError):
+        write_gif(traj, robot, tmp_path / "bad.gif", size=SMALL, speed=0)
+
+
+@pytest.mark.parametrize("x", [1e300, 1e308, float("inf"), float("nan")])
+def test_huge_or_non_finite_poses_are_refused_without_warnings(tmp_path, x: float) -> None:
+    import warnings
+
+    traj, robot = closed_form(MECANUM, STRAFE, T=1.0)
+    pose = traj.pose.copy()
+    pose[:, 0] += x
+    bad = Trajectory(traj.robot, traj.wheels, traj.t, pose, traj.twist, traj.omega)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(OutputError, match="cannot draw"):
+            write_png(bad, robot, tmp_path / "a.png", size=(320, 200))
+        with pytest.raises(OutputError, match="cannot draw"):
+            write_gif(bad, robot, tmp_path / "a.gif", size=SMALL)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_far_but_drawable_poses_draw_without_warnings(tmp_path) -> None:
+    import warnings
+
+    traj, robot = closed_form(MECANUM, STRAFE, T=1.0)
+    pose = traj.pose.copy()
+    pose[:, :2] += 1e9  # a million km out: still a picture, with an offset on the axes
+    far = Trajectory(traj.robot, traj.wheels, traj.t, pose, traj.twist, traj.omega)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        write_png(far, robot, tmp_path / "a.png", size=(320, 200))
+        write_gif(far, robot, tmp_path / "a.gif", size=SMALL)
+    assert Image.open(tmp_path / "a.png").size == (320, 200)
+
+
+@pytest.mark.parametrize("writer, name", [("png", "out.jpg"), ("png", "out.gif"), ("gif", "out.png"), ("gif", "x.GIFF")])
+def test_mismatched_picture_extensions_are_refused(tmp_path, writer: str, name: str) -> None:
+    traj, robot = closed_form(MECANUM, STRAFE, T=1.0)
+    with pytest.raises(OptionError, match="bytes"):
+        if writer == "png":
+            write_png(traj, robot, tmp_path / name, size=(320, 200))
+        else:
+            write_gif(traj, robot, tmp_path / name, size=SMALL)
+    assert list(tmp_path.iterdir()) == []
+    write_png(traj, robot, tmp_path / "UPPER.PNG", size=(320, 200))  # case does not matter
+
+
+def test_run_refuses_mismatched_extensions_before_simulating(tmp_path) -> None:
+    for flag, name in (("--png", "out.jpg"), ("--gif", "out.png")):
+        done = _cli("run", "robots/mecanum.yaml", "--omega", "1.5,-1.5,1.5,-1.5", "--out", str(tmp_path),
+                    flag, str(tmp_path / name))
+        assert done.returncode == 1 and flag in done.stderr and "Traceback" not in done.stderr
+        assert list(tmp_path.iterdir()) == []  # refused before anything was written
+
+
+def test_decimation_bound_holds_for_points_crowded_into_one_pixel() -> None:
+    from wheelsim.pictures.decimate import path_rows
+
+    rng = np.random.default_rng(7)
+    # a run that dithers inside one half-pixel square between two nearly equal points, then leaves:
+    # only the grid pass sees the dithering points, so its cell size is what bounds their error
+    px = np.vstack([[0.0, 0.0], rng.uniform(0, 0.499, size=(2000, 2)), [0.0, 0.001], [-30.0, 0.0]])
+    rows = path_rows(px, 0.5)
+    assert _distance_to_polyline(px, px[rows]).max() <= 0.5
+
+
+# -- one colour language (issue 14) -------------------------------------------------------
+
+def test_deuteranopia_simulation_merges_red_and_green_but_not_our_colours() -> None:
+    from wheelsim.pictures import colours as C
+
+    # Machado's matrices keep white white and black black (each row sums to 1)
+    np.testing.assert_allclose(C.DEUTERANOPIA.sum(axis=1), 1.0, atol=1e-5)
+    np.testing.assert_array_equal(C.deuteranopia(np.array([255, 255, 255])), [255, 255, 255])
+    seen = lambda a, b: float(np.linalg.norm(C.deuteranopia(np.array(a)).astype(float)  # noqa: E731
+                                             - C.deuteranopia(np.array(b)).astype(float)))
+    # the old palette's spin colours (green 44,160,44 forward, red 214,39,40 backward) nearly merge
+    assert seen((44, 160, 44), (214, 39, 40)) < 0.4 * np.linalg.norm(np.subtract((44, 160, 44), (214, 39, 40)))
+    meaning = [C.MOTION, C.SLIP, C.BODY_FILL, C.WHEEL, C.HEADING, C.PAPER, C.WHEEL_FREE]
+    for i, a in enumerate(meaning):
+        for b in meaning[i + 1:]:
+            assert seen(a, b) > 45, (a, b)
+
+
+def _count(rgb: np.ndarray, colour: tuple[int, int, int]) -> int:
+    return int(np.all(rgb[..., :3] == colour, axis=-1).sum())
+
+
+def test_slip_colour_marks_skidding_wheels_and_nothing_else(tmp_path) -> None:
+    from wheelsim.pictures import colours as C
+    from wheelsim.simulation.simulator import simulate
+
+    skid = parse_robot(open("robots/skid_steer_fixed.yaml").read())
+    traj = simulate(skid, omega=[2, 2, 5, 5], duration=2.0, dt=0.1)
+    write_png(traj, skid, tmp_path / "skid.png", size=(640, 320))
+    write_gif(traj, skid, tmp_path / "skid.gif", size=SMALL)
+    strafe, robot = closed_form(MECANUM, STRAFE, T=2.0)
+    write_png(strafe, robot, tmp_path / "strafe.png", size=(640, 320))
+    write_gif(strafe, robot, tmp_path / "strafe.gif", size=SMALL)
+    png = lambda name: np.asarray(Image.open(tmp_path / name).convert("RGB"))  # noqa: E731
+    assert _count(png("skid.png"), C.SLIP) > 20 and _count(png("strafe.png"), C.SLIP) == 0
+    skid_frames, _ = frames_of((tmp_path / "skid.gif").read_bytes())
+    strafe_frames, _ = frames_of((tmp_path / "strafe.gif").read_bytes())
+    assert all(_count(f, C.SLIP) > 10 for f in skid_frames[1:])
+    assert all(_count(f, C.SLIP) == 0 for f in strafe_frames)
+    # the trail is blue, the spin arrows white inside dark tyres; no green or red anywhere
+    last = strafe_frames[-1]
+    assert _count(last, C.MOTION) > 20 and _count(last, C.WHEEL) > 20 and _count(last, C.SPIN) > 0
+    for old in ((44, 160, 44), (214, 39, 40), (230, 0, 180), (255, 127, 14)):
+        assert _count(last, old) == 0 and _count(png("strafe.png"), old) == 0
+
+
+def test_spin_arrows_fit_inside_their_tyres() -> None:
+    from matplotlib.path import Path as MPath
+
+    fp = draw.footprint(parse_robot(MECANUM))
+    arrows = draw.spin_arrows(fp, np.array([1, -1, 1, -1]))
+    tyres = draw.wheel_polygons(fp)
+    for i in range(fp.n):
+        assert MPath(tyres[i]).contains_points(arrows[i], radius=1e-9).all()
+    # forward points along +x_c, backward along -x_c
+    assert arrows[0, 0, 0] > fp.centre[0, 0] and arrows[1, 0, 0] < fp.centre[1, 0]
+
+
+def test_public_drawing_api_loads_lazily() -> None:
+    code = ("import sys, wheelsim; before = 'matplotlib' in sys.modules or 'wheelsim.pictures.plot' in sys.modules; "
+            "from wheelsim.pictures import plot, animate, html; "
+            "print(before, wheelsim.write_png is plot.write_png, wheelsim.write_gif is animate.write_gif, "
+            "wheelsim.write_html is html.write_html, 'matplotlib' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["False", "True", "True", "True", "False"]
+
+
+def test_run_writes_the_html_page_and_plays_fast_gifs(tmp_path) -> None:
+    done = _cli("run", "robots/mecanum.yaml", "--omega", "1.5,-1.5,1.5,-1.5", "--duration", "120", "--dt", "1",
+                "--out", str(tmp_path), "--html", str(tmp_path / "m.html"), "--json", "--no-png")
+    assert done.returncode == 0, done.stderr
+    import json
+
+    files = json.loads(done.stdout)["files"]
+    assert files["html"] == str(tmp_path / "m.html") and (tmp_path / "m.html").read_text().startswith("<!DOCTYPE html>")
+    assert "2x faster than real time" in done.stderr and "--speed 1" in done.stderr  # 120 s plays in 60 s
+    _, delays = frames_of((tmp_path / "mecanum.gif").read_bytes())
+    assert sum(delays) == 60_000
+    slow = _cli("run", "robots/mecanum.yaml", "--omega", "1.5,-1.5,1.5,-1.5", "--duration", "120", "--dt", "1",
+                "--out", str(tmp_path / "b"), "--no-png", "--speed", "1", "--max-frames", "1")
+    assert slow.returncode == 0, slow.stderr  # one 120 s frame: within what a GIF can hold
+    _, delays = frames_of((tmp_path / "b" / "mecanum.gif").read_bytes())
+    assert delays == [120_000]
+    bad = _cli("run", "robots/mecanum.yaml", "--omega", "1,1,1,1", "--out", str(tmp_path / "c"), "--html", "x.png")
+    assert bad.returncode == 1 and "--html" in bad.stderr and not (tmp_path / "c").exists()

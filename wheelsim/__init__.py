@@ -3,6 +3,7 @@
     robot = wheelsim.load_robot("robots/mecanum.yaml")
     kin = wheelsim.Kinematics.of(robot)          # kin.M (n, 3), kin.W (3, n)
     traj = wheelsim.simulate(robot, omega=[1.5, -1.5, 1.5, -1.5], duration=10.0, dt=0.1)
+    wheelsim.write_png(traj, robot, "run.png")   # also write_gif and write_html (a page that plays it)
 
 Conventions (REP-103): body x forward, y left, z up; twists (u, v, r) in m/s, m/s, rad/s
 in the body frame; poses (x, y, psi) in m, m, rad in the ground frame; wheel speeds rad/s.
@@ -31,6 +32,7 @@ __all__ = [
     "ScheduleError", "Trajectory", "TrajectoryFileError", "Wheel", "WheelsimError", "analyze", "load_robot", "parse_robot",
     "read_csv", "simulate", "write_csv", "perturb", "ErrorFileError", "LogFileError",
     "RobotBatch", "WheelKind", "WheelSpeeds", "Twists",
+    "write_gif", "write_html", "write_png",
 ]
 __version__ = "0.1.0"
 
@@ -50,4 +52,17 @@ def __getattr__(name: str) -> object:
         from .simulation import inputs
 
         return getattr(inputs, name)
+    # The drawing functions load their modules (and matplotlib, when they draw) on first use.
+    if name == "write_png":
+        from .pictures.plot import write_png
+
+        return write_png
+    if name == "write_gif":
+        from .pictures.animate import write_gif
+
+        return write_gif
+    if name == "write_html":
+        from .pictures.html import write_html
+
+        return write_html
     raise AttributeError(f"module 'wheelsim' has no attribute {name!r}")

@@ -64,8 +64,8 @@ def fps_warning(fps: float | None, traj: Trajectory) -> None:
 
 
 def announce_gif(info: GifInfo) -> None:
-    """One stderr line when the GIF has fewer frames than the run has rows (and why)."""
-    if info.subsampled:
+    """One stderr line when the GIF has fewer frames than the run has rows, or plays faster than asked (and why)."""
+    if info.noteworthy:
         print(f"wheelsim: note: {info.describe()}", file=sys.stderr)
 
 
@@ -90,23 +90,34 @@ def plot_command(
     png: Annotated[Optional[str], typer.Option("--png", metavar="PATH",
                                                help="Where to write the PNG [default: the CSV's name, .png].")] = None,
     size: Annotated[str, typer.Option("--size", metavar="WxH", help="PNG size in pixels.")] = "1280x640",
+    html: Annotated[Optional[str], typer.Option("--html", metavar="PATH", help="Also write a self-contained HTML "
+                                                "page that plays the run.", show_default=False)] = None,
 ) -> None:
     """Draw a run's PNG from its CSV: path and footprints, wheel speeds and twist against time.
 
-    Example: wheelsim plot out/mecanum.csv --robot robots/mecanum.yaml
+    Example: wheelsim plot out/mecanum.csv --robot robots/mecanum.yaml --html out/mecanum.html
     """
-    from ..pictures.plot import check_size, write_png
+    from ..pictures.plot import check_extension, check_size, write_png
 
-    path = png or default_path(csv, ".png")
+    path = check_extension(png or default_path(csv, ".png"), ".png", "--png")
+    if html is not None and not html.lower().endswith(".htm"):
+        check_extension(html, ".html", "--html")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
-    outs = OutputSet({"png": path}, {"CSV": csv, "robot file": robot})
+    outs = OutputSet({"png": path} | ({"html": html} if html is not None else {}), {"CSV": csv, "robot file": robot})
     traj, bot = _load(csv, robot)
     with outs:
         with progress.phase("PNG"):
             write_png(traj, bot, outs.temp("png"), size=dims)
+        if html is not None:
+            from ..pictures.html import write_html
+
+            with progress.phase("HTML"):
+                write_html(traj, bot, outs.temp("html"))
         WRITTEN.extend(outs.commit().values())
     echo(path)
+    if html is not None:
+        echo(html)
 
 
 @app.command("animate")
@@ -120,6 +131,9 @@ def animate_command(
     max_frames: Annotated[int, typer.Option("--max-frames", help="At most this many frames; longer runs are subsampled "
                                             "evenly in time (stderr says so).")] = 500,
     size: Annotated[str, typer.Option("--size", metavar="WxH", help="GIF size in pixels.")] = "480x480",
+    speed: Annotated[Optional[float], typer.Option("--speed", metavar="X", help="Play X times faster than real time "
+                                                   "(the clock shows simulated time) [default: 1, or faster for runs "
+                                                   "over 60 s, saying so].", show_default=False)] = None,
 ) -> None:
     """Animate a run from its CSV: body and wheels to scale, rollers, spin, trail and clock.
 
@@ -128,18 +142,19 @@ def animate_command(
 
     Example: wheelsim animate out/mecanum.csv --robot robots/mecanum.yaml --fps 5
     """
-    from ..pictures.animate import write_gif
-    from ..pictures.plot import check_size
+    from ..pictures.animate import check_frame_options, write_gif
+    from ..pictures.plot import check_extension, check_size
 
-    path = gif or default_path(csv, ".gif")
+    path = check_extension(gif or default_path(csv, ".gif"), ".gif", "--gif")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
+    check_frame_options(fps, max_frames, speed)
     outs = OutputSet({"gif": path}, {"CSV": csv, "robot file": robot})
     traj, bot = _load(csv, robot)
     fps_warning(fps, traj)
     with outs:
         info = write_gif(traj, bot, outs.temp("gif"), fps=fps, max_frames=max_frames, size=dims,
-                         progress=gif_progress())
+                         progress=gif_progress(), speed=speed)
         WRITTEN.extend(outs.commit().values())
     announce_gif(info)
     echo(path)

@@ -79,11 +79,17 @@ def run(
     every: Annotated[int, typer.Option("--every", metavar="K", help="Write every K-th time step to the CSV "
                                        "(the last step always); the pictures use every step.")] = 1,
     no_csv: Annotated[bool, typer.Option("--no-csv", help="Do not write the CSV.")] = False,
+    html: Annotated[str | None, typer.Option(
+        "--html", metavar="PATH", help="Also write a self-contained HTML page that plays the run (slider, speed, panels).",
+        show_default=False)] = None,
     no_png: Annotated[bool, typer.Option("--no-png", help="Do not draw the PNG.")] = False,
     no_gif: Annotated[bool, typer.Option("--no-gif", help="Do not animate the GIF.")] = False,
     fps: Annotated[float | None, typer.Option(
         "--fps", metavar="FPS", help="GIF frames per second [default: real time, at most 50].", show_default=False)] = None,
     max_frames: Annotated[int, typer.Option("--max-frames", metavar="N", help="Most GIF frames; longer runs are subsampled.")] = 500,
+    speed: Annotated[float | None, typer.Option(
+        "--speed", metavar="X", help="GIF plays X times faster than real time (its clock shows simulated time) "
+                                     "[default: 1, or faster for runs over 60 s, saying so].", show_default=False)] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of text.")] = False,
 ) -> None:
     """Simulate a robot from wheel speeds, a twist or a schedule; write CSV, PNG and GIF.
@@ -117,7 +123,7 @@ def run(
     if every < 1:
         raise OptionError(f"must be a whole number of steps, at least 1, got {every}", source="--every")
     outputs = plan_outputs(rob, out, None if no_csv else csv or "", None if no_png else png or "",
-                           None if no_gif else gif or "", fps, max_frames, every=every)
+                           None if no_gif else gif or "", fps, max_frames, every=every, speed=speed, html=html)
     outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "schedule": schedule})
     with progress.phase("simulating"):
         traj = simulate(rob, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration, dt=dt,
@@ -148,11 +154,13 @@ def _looks_like_radians(psi_deg: float) -> bool:
 
 
 def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: str | None,
-                 fps: float | None, max_frames: int, *, every: int = 1) -> list[Output]:
+                 fps: float | None, max_frames: int, *, every: int = 1, speed: float | None = None,
+                 html: str | None = None) -> list[Output]:
     """The files to write, their options checked before anything is simulated.
 
-    ``csv`` / ``png`` / ``gif``: None to skip, "" for the default path under ``out``. The
-    paths themselves are checked by the :class:`OutputSet` the run writes them through.
+    ``csv`` / ``png`` / ``gif``: None to skip, "" for the default path under ``out``; ``html``:
+    None to skip, else its path. The paths themselves are checked by the :class:`OutputSet`
+    the run writes them through; a picture path's extension is checked here.
     """
     def path(given: str | None, ext: str) -> str:
         return given if given else os.path.join(out, f"{rob.name}.{ext}")
@@ -162,7 +170,7 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         from .picture_commands import announce_gif, fps_warning, gif_progress
 
         fps_warning(fps, traj)
-        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress()))
+        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(), speed=speed))
 
     def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.plot import write_png as plot
@@ -175,6 +183,11 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
 
         write(traj, file, every=every, progress=progress.bar("CSV", "rows"))
 
+    def write_html(traj: Trajectory, robot: Robot, file: str) -> None:
+        from ..pictures.html import write_html as page
+
+        page(traj, robot, file)
+
     outputs = []
     if csv is not None:
         outputs.append(Output("csv", path(csv, "csv"), write_csv))
@@ -182,10 +195,18 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         outputs.append(Output("png", path(png, "png"), write_png))
     if gif is not None:
         outputs.append(Output("gif", path(gif, "gif"), write_gif))
+    if html is not None:
+        outputs.append(Output("html", html, write_html))
     if gif is not None:
         from ..pictures.animate import check_frame_options  # no matplotlib: the module draws lazily
 
-        check_frame_options(fps, max_frames)
+        check_frame_options(fps, max_frames, speed)
+    from ..pictures.plot import check_extension  # no matplotlib either
+
+    for item, flag in ((o, f"--{o.key}") for o in outputs if o.key in ("png", "gif")):
+        check_extension(item.path, f".{item.key}", flag)
+    if html is not None and not html.lower().endswith(".htm"):
+        check_extension(html, ".html", "--html")
     return outputs
 
 

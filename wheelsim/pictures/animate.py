@@ -12,9 +12,15 @@ through ``GifImagePlugin.getdata``) as the rectangle that changed since the prev
 and written at once, so memory stays at a few frame buffers however long the run.
 (``Image.save(save_all=True)`` would first copy every frame into a list.)
 
-Timing (DESIGN.md sec. 6): the F frames share the simulated duration T equally, frame delays
-are whole centiseconds (the GIF unit) that add up to round(100 T) exactly, and F is capped so
-no delay is below 2 cs (players play faster GIFs slowly; 50 fps is the ceiling).
+Timing (DESIGN.md sec. 6): the F frames share the played duration T / speed equally (speed 1
+is real time; the clock always shows simulated time), frame delays are whole centiseconds
+(the GIF unit) that add up to round(100 T / speed) exactly, and F is capped so no delay is
+below 2 cs (players play faster GIFs slowly; 50 fps is the ceiling). A run longer than
+:data:`REAL_TIME_MAX` s plays faster by default (:func:`auto_speed`), and a frame may not
+last longer than the GIF's 655.35 s.
+
+Cost does not grow with N: only the F frame rows (and about a thousand rows for the extent)
+are turned into shapes, and the trail is the path decimated to half a pixel.
 """
 
 from __future__ import annotations
@@ -24,7 +30,7 @@ import os
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import IO
+from typing import IO, Any
 
 import numpy as np
 
@@ -32,7 +38,8 @@ from ..errors import OptionError
 from ..model.robot import Robot
 from ..output.atomic import atomic_file
 from ..simulation.trajectory import Trajectory
-from . import draw, plot
+from . import colours as C
+from . import decimate, draw, plot
 
 DEFAULT_SIZE = (480, 480)
 DEFAULT_MAX_FRAMES = 500
@@ -41,20 +48,25 @@ MAX_FPS = 50.0
 """GIF players cap frame rates near 50 fps (2 cs delays); more frames would play slowly."""
 HARD_MAX_FRAMES = 100_000
 
+MAX_DELAY_CS = 65535
+"""The longest frame a GIF can hold (its delay field is 16 bits of centiseconds)."""
+REAL_TIME_MAX = 60.0
+"""Runs up to this long (s) play in real time by default; longer ones faster (auto_speed)."""
+
 RESERVED = 16
 """Palette entries at the top (256 - RESERVED ...) kept for the moving things' colours."""
 _DYNAMIC = {
-    "body": plot.BODY_FILL,
-    "edge": plot.BODY_EDGE,
-    "heading": plot.HEADING,
-    "forward": plot.SPIN_FORWARD,
-    "backward": plot.SPIN_BACKWARD,
-    "idle": plot.SPIN_NONE,
-    "stripe": plot.STRIPE,
-    "trail": plot.PATH,
-    "text": (0, 0, 0),
-    "paper": (255, 255, 255),
-    "skid": plot.SKID,
+    "body": C.BODY_FILL,
+    "edge": C.BODY_EDGE,
+    "heading": C.HEADING,
+    "wheel": C.WHEEL,
+    "free": C.WHEEL_FREE,
+    "spin": C.SPIN,
+    "stripe": C.STRIPE,
+    "trail": C.MOTION,
+    "text": C.INK,
+    "paper": C.PAPER,
+    "skid": C.SLIP,
 }
 INDEX = {name: 256 - RESERVED + i for i, name in enumerate(_DYNAMIC)}
 """Palette index of each moving thing's colour in every frame (e.g. INDEX["body"])."""
@@ -89,10 +101,13 @@ class GifInfo:
         frames: number of frames F.
         states: rows in the trajectory (N+1).
         size: (width, height) in pixels.
-        duration: simulated time T covered, s; the frame delays add up to it (to 1 cs).
-        delay_cs: total of the frame delays, centiseconds (= round(100 T)).
-        fps: frames per simulated (= wall-clock) second, F / T.
+        duration: simulated time T covered, s.
+        delay_cs: total of the frame delays, centiseconds (= round(100 T / speed)).
+        fps: frames per simulated second, F / T.
         reason: why the run was subsampled, or None when every row became a frame.
+        speed: how many times faster than real time the GIF plays.
+        speed_note: why that speed, when it was not asked for (a long run), else None.
+        enlarged: how many times larger than to scale the wheels are drawn (1 = to scale).
     """
 
     path: str
@@ -103,46 +118,86 @@ class GifInfo:
     delay_cs: int
     fps: float
     reason: str | None
+    speed: float = 1.0
+    speed_note: str | None = None
+    enlarged: float = 1.0
 
     @property
     def subsampled(self) -> bool:
         return self.frames < self.states
 
+    @property
+    def noteworthy(self) -> bool:
+        """True when the CLI should say something: frames dropped, or a speed-up it chose."""
+        return self.subsampled or self.speed_note is not None or self.enlarged > 1.0
+
     def describe(self) -> str:
         """One line for stderr, e.g. 'GIF: 2001 states subsampled to 500 frames (50.0 fps; --max-frames 500)'."""
         if not self.subsampled:
-            return f"GIF: {self.frames} frames at {self.fps:.3g} fps, {self.duration:g} s"
-        return (f"GIF: {self.states} states subsampled to {self.frames} frames "
-                f"({self.fps:.3g} fps, {self.duration:g} s; {self.reason})")
+            text = f"GIF: {self.frames} frames at {self.fps:.3g} fps, {self.duration:g} s"
+        else:
+            text = (f"GIF: {self.states} states subsampled to {self.frames} frames "
+                    f"({self.fps:.3g} fps, {self.duration:g} s; {self.reason})")
+        if self.speed != 1.0:
+            text += f"; plays {self.speed:g}x faster than real time ({self.delay_cs / 100:g} s)"
+            if self.speed_note:
+                text += f", {self.speed_note}"
+        if self.enlarged > 1.0:
+            text += f"; wheels drawn {self.enlarged:.3g}x larger to be seen"
+        return text
 
 
-def check_frame_options(fps: float | None, max_frames: int) -> None:
-    """Refuse a frame rate or frame count that cannot make a GIF (OptionError)."""
+def check_frame_options(fps: float | None, max_frames: int, speed: float | None = None) -> None:
+    """Refuse a frame rate, frame count or speed-up that cannot make a GIF (OptionError)."""
     if fps is not None and not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
         raise OptionError(f"frame rate {fps!r} must be a positive number of frames per second", source="--fps")
     if isinstance(max_frames, bool) or not isinstance(max_frames, (int, np.integer)) or not 1 <= max_frames <= HARD_MAX_FRAMES:
         raise OptionError(f"{max_frames!r} must be a whole number from 1 to {HARD_MAX_FRAMES}", source="--max-frames")
+    if speed is not None and not (isinstance(speed, (int, float)) and math.isfinite(speed) and 0 < speed <= 1e9):
+        raise OptionError(f"speed {speed!r} must be a positive number (times faster than real time), at most 1e9",
+                          source="--speed")
 
 
-def plan_frames(t: np.ndarray, fps: float | None = None, max_frames: int = DEFAULT_MAX_FRAMES) -> FramePlan:
-    """Choose the frames of a run with times ``t`` (N+1,) s.
+def auto_speed(duration: float) -> float:
+    """The default speed-up for a run of ``duration`` s: 1 up to REAL_TIME_MAX s, else the
+    smallest of 2, 5, 10, 20, 50, ... that plays it in at most REAL_TIME_MAX s."""
+    if not duration > REAL_TIME_MAX:
+        return 1.0
+    need = duration / REAL_TIME_MAX
+    k = math.floor(math.log10(need))
+    for base in (1, 2, 5, 10):
+        if base * 10.0 ** k >= need * (1 - 1e-12):
+            return float(base * 10.0 ** k)
+    return float(10.0 ** (k + 1))  # pragma: no cover - the loop always returns
+
+
+def plan_frames(t: np.ndarray, fps: float | None = None, max_frames: int = DEFAULT_MAX_FRAMES,
+                speed: float = 1.0) -> FramePlan:
+    """Choose the frames of a run with times ``t`` (N+1,) s, played ``speed`` times faster than real time.
 
     ``fps`` None means one frame per row (the simulation's own rate), capped at
-    :data:`MAX_FPS`; otherwise about fps frames per simulated second (never more than
-    there are rows: frames are not interpolated). At most ``max_frames`` frames.
+    :data:`MAX_FPS` of played time; otherwise about fps frames per simulated second (never more
+    than there are rows: frames are not interpolated). At most ``max_frames`` frames. A frame
+    that would last longer than a GIF can hold (655.35 s) is an OptionError naming the speed.
     """
-    check_frame_options(fps, max_frames)
+    check_frame_options(fps, max_frames, speed)
     t = np.asarray(t, float)
     states = len(t)
     T = float(t[-1] - t[0]) if states else 0.0
-    total = int(round(100.0 * T))
+    total = int(round(100.0 * T / speed))
     limits = {"every row": states}
     if fps is not None:
-        limits[f"--fps {fps:g}"] = int(math.floor(T * fps + 1e-9)) + 1
+        limits[f"--fps {fps:g}"] = int(min(math.floor(T * fps + 1e-9) + 1, HARD_MAX_FRAMES + 1))
     limits[f"--max-frames {max_frames}"] = int(max_frames)
     limits[f"{MAX_FPS:g} fps cap"] = max(1, total // 2)
     reason = min(limits, key=lambda k: (limits[k], k != "every row"))
     frames = max(1, min(limits.values()))
+    if -(-total // frames) > MAX_DELAY_CS:
+        raise OptionError(f"a GIF frame can last at most {MAX_DELAY_CS / 100:g} s, and {frames} frame"
+                          f"{'s' if frames > 1 else ''} of this {T:g} s run at speed {speed:g} would last "
+                          f"{total / frames / 100:g} s each", source="--speed",
+                          hint=f"play it faster (--speed {auto_speed(T) if auto_speed(T) > speed else speed * 10:g}) "
+                               "or give more frames (--max-frames)")
     rows = np.round(np.linspace(0, states - 1, frames)).astype(int) if frames > 1 else np.zeros(1, int)
     bounds = np.round(np.arange(frames + 1) * (total / frames)).astype(int)
     return FramePlan(rows=rows, delays=np.diff(bounds), reason=None if frames == states else reason)
@@ -161,32 +216,35 @@ class _PixelMap:
         return out
 
 
-def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray,
-                size: tuple[int, int]) -> tuple[object, _PixelMap, tuple[int, int]]:
+def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
+                size: tuple[int, int]) -> tuple[Any, _PixelMap, float, float]:
     """Render the still parts once with matplotlib.
 
-    Returns the P-mode background, the pixel map and the axes' top-left corner in pixels.
+    Returns the P-mode background, the pixel map, the font scale and metres per pixel.
+    ``angles`` are the wheel angles at ``ext_rows`` (for the extent).
     """
     from PIL import Image
 
     w, h = size
     fig = plot.new_figure(size)
-    fontsize = max(6.0, 9.0 * min(w, h) / 480.0)
-    # Fixed margins in pixels (labels need about the same room at any size).
-    left, bottom = 70 * fontsize / 9 / w, 44 * fontsize / 9 / h  # room for "-0.75" ticks and the y label
-    right, top = 12 / w, 30 * fontsize / 9 / h
+    k = plot.font_scale(size, (480, 480))
+    fontsize = 9.0 * k
+    em = plot.em_px(fontsize)
+    # Margins in font heights: tick labels, axis labels and the title band scale together.
+    left, bottom = 5.6 * em / w, 3.4 * em / h
+    right, top = 1.2 * em / w, 2.2 * em / h
     ax = fig.add_axes((left, bottom, 1 - left - right, 1 - bottom - top))
     aw, ah = (1 - left - right) * w, (1 - bottom - top) * h
-    limits = draw.equal_limits(draw.extent(fp, traj.pose, angles), aw / ah, minimum=4 * fp.size / 3)
-    plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize)
-    ax.set_title(f"{robot.name}", fontsize=fontsize * 1.1, loc="left")
+    limits = draw.equal_limits(draw.extent(fp, traj.pose[ext_rows], angles), aw / ah, minimum=4 * fp.size / 3)
+    rows = plot.path_rows(traj, limits, (aw, ah))
+    plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k)
+    fig.text(left, 1 - 0.3 * em / h, f"{robot.name}", fontsize=fontsize * 1.1, ha="left", va="top")
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
     if rgba.shape[:2] != (h, w):  # pragma: no cover - Agg renders exactly figsize * dpi
         raise OptionError(f"rendered {rgba.shape[1]}x{rgba.shape[0]} instead of {w}x{h}", source="--size")
     (px0, py0), (px1, py1) = ax.transData.transform([(0.0, 0.0), (1.0, 1.0)])
     pixmap = _PixelMap(px0, px1 - px0, h - py0, py1 - py0)  # display y runs up, image y down
-    corner = (int(math.ceil(left * w)), int(math.ceil(top * h)))
 
     rgb = Image.fromarray(np.ascontiguousarray(rgba[..., :3]))
     # One fixed palette for every frame: the background's own colours, then the reserved ones.
@@ -197,7 +255,7 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
         palette += list(c)
     palette += [0] * (768 - len(palette))
     bg.putpalette(palette)
-    return bg, pixmap, corner
+    return bg, pixmap, k, (limits[1] - limits[0]) / aw
 
 
 def _flat(points: np.ndarray) -> list[float]:
@@ -206,90 +264,119 @@ def _flat(points: np.ndarray) -> list[float]:
 
 def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, fps: float | None = None,
               max_frames: int = DEFAULT_MAX_FRAMES, size: tuple[int, int] = DEFAULT_SIZE,
-              progress: ProgressCallback | None = None, theta: np.ndarray | None = None) -> GifInfo:
+              progress: ProgressCallback | None = None, theta: np.ndarray | None = None,
+              speed: float | None = None) -> GifInfo:
     """Write the animated GIF of a run to ``path`` atomically, frame by frame.
 
     Args:
         traj: the run: t (N+1,) s, pose (N+1, 3) ground frame, twist, omega (N+1, n) rad/s.
         robot: the robot that made it (shapes, wheel names).
-        path: target file (temporary file beside it, renamed when complete; OutputError if
-            it cannot be written).
-        fps: frames per simulated second; None = one per trajectory row, capped at 50.
+        path: target file ending in .gif (or no extension; another is an OptionError);
+            temporary file beside it, renamed when complete (OutputError if it cannot be written).
+        fps: frames per simulated second; None = one per trajectory row, capped at 50 per played second.
         max_frames: at most this many frames; longer runs are subsampled evenly in time.
-        size: (width, height) in pixels.
+        size: (width, height) in pixels; fonts and lines scale with it.
         progress: called as progress(done, total) after each frame.
         theta: optional per-row wheel angles (N+1, n), radians from body x; default the
             run's steering and castor angles (or, without them, steering along the twist).
-            A wheel that slides sideways is outlined in the warning colour.
+            A wheel that slides sideways is outlined in the slip colour.
+        speed: play this many times faster than real time (the clock shows simulated time);
+            None = :func:`auto_speed` (real time up to 60 s, faster for longer runs).
 
     Returns:
         GifInfo: frames, states, timing and why it was subsampled (for the CLI's stderr note).
+
+    Raises:
+        OutputError: the run cannot be drawn (non-finite poses, or beyond 1e12 m).
+        OptionError: a bad option, or a frame longer than a GIF can hold at this speed.
     """
     from PIL import ImageDraw, ImageFont
 
     size = plot.check_size(size, "--size")
-    plan = plan_frames(traj.t, fps, max_frames)
+    plot.check_extension(path, ".gif", "path")
+    check_frame_options(fps, max_frames, speed)
+    plot.check_drawable(traj, path)
+    T = traj.duration
+    played = auto_speed(T) if speed is None else float(speed)
+    note = None if speed is not None or played == 1.0 else f"as the run is longer than {REAL_TIME_MAX:g} s (--speed 1: real time)"
+    plan = plan_frames(traj.t, fps, max_frames, played)
     fp = draw.footprint(robot)
-    angles = draw.trajectory_angles(robot, fp, traj) if theta is None else draw.path_angles(robot, fp, traj.twist, theta)
-    bg, pix, corner = _background(traj, robot, fp, angles, size)
+    rows = plan.rows
+    ext_rows = draw.extent_rows(traj.pose)
+
+    def angles_at(r: np.ndarray) -> np.ndarray:
+        if theta is None:
+            return draw.trajectory_angles(robot, fp, traj, r)
+        return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
+
+    bg, pix, scale, mpp = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size)
+    small = draw.wheel_pixels(fp, mpp)
+    factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
+    fpd = draw.enlarged(fp, factor)
 
     # Everything that moves, for every frame at once, already in pixels: (F, ...) arrays.
-    rows = plan.rows
     poses = traj.pose[rows]
-    a = angles[rows]
-    signs = draw.wheel_signs(fp, traj.wheels, traj.omega)[rows]
+    a = angles_at(rows)
+    signs = draw.wheel_signs(fp, traj.wheels, traj.omega[rows])
     body = pix(draw.to_world(fp.body, poses))                                      # (F, 4, 2)
     heading = pix(draw.to_world(fp.heading, poses))                                # (F, 3, 2)
-    wheels = pix(draw.to_world(draw.wheel_polygons(fp, a), poses, per_pose=True))                 # (F, n, 4, 2)
-    stripes = pix(draw.to_world(draw.wheel_stripes(fp, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
-    arrows = pix(draw.to_world(draw.spin_arrows(fp, signs, a), poses, per_pose=True))             # (F, n, 3, 2)
-    trail = pix(traj.pose[:, :2])                                                  # (N+1, 2)
+    wheels = pix(draw.to_world(draw.wheel_polygons(fpd, a), poses, per_pose=True))                 # (F, n, 4, 2)
+    stripes = pix(draw.to_world(draw.wheel_stripes(fpd, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
+    arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a), poses, per_pose=True))             # (F, n, 3, 2)
+    # The trail: the path decimated to half a pixel, plus each frame's own pose.
+    trail_rows = decimate.path_rows(pix(traj.pose[:, :2]), plot.PATH_TOL_PX)
+    trail = pix(traj.pose[trail_rows, :2])
     has_stripe = np.isfinite(stripes[..., 0, 0])
     has_arrow = np.isfinite(arrows[..., 0, 0])
-    colour = np.where(signs > 0, INDEX["forward"], np.where(signs < 0, INDEX["backward"], INDEX["idle"]))
-    outline = np.where(draw.skidding(robot, traj)[rows], INDEX["skid"], INDEX["stripe"])
-    skid_width = max(2, round(3 * min(size) / 480.0))
-    scale = min(size) / 480.0
+    tyre = [INDEX["wheel"] if d else INDEX["free"] for d in fp.driven]
+    # tyres that touch (the seed's mecanum) stay apart by a thin paper-white edge
+    outline = np.where(draw.skidding(robot, traj, rows), INDEX["skid"], INDEX["paper"])
+    skid_width = max(2, round(3 * scale))
     trail_width = max(1, round(2 * scale))
     font = ImageFont.load_default(size=max(8, round(14 * scale)))
-    # The clock sits in the axes' top-left corner, on paper so the grid does not show through.
-    clock_xy = (corner[0] + round(6 * scale), corner[1] + round(5 * scale))
+    # The clock sits in the title band at the top right, clear of the axes and their ticks.
+    clock_right = (size[0] - round(6 * scale), round(4 * scale))
 
     canvas = bg.copy()  # background plus the trail so far
     previous: np.ndarray | None = None
     total = len(rows)
+    kept = 0  # trail rows drawn onto the canvas so far
+    last_xy: list[float] | None = None
     with atomic_file(os.fspath(path), "wb") as f:
         _write_header(f, size, bg.getpalette() or [])
-        last_row = 0
         for k, row in enumerate(rows):
-            if row > last_row or k == 0:
-                seg = trail[last_row: row + 1]
+            upto = int(np.searchsorted(trail_rows, row, side="right"))  # trail rows <= this row
+            if upto > kept:
+                seg = trail[max(kept - 1, 0): upto]
                 if len(seg) > 1:
                     ImageDraw.Draw(canvas).line(_flat(seg), fill=INDEX["trail"], width=trail_width, joint="curve")
-                last_row = int(row)
+                kept = int(upto)
             frame = canvas.copy()
             d = ImageDraw.Draw(frame)
+            here = pix(traj.pose[row, :2])
+            last_xy = _flat(trail[kept - 1]) if kept else _flat(here)
+            d.line(last_xy + _flat(here), fill=INDEX["trail"], width=trail_width)
             d.polygon(_flat(body[k]), fill=INDEX["body"], outline=INDEX["edge"])
             for i in range(fp.n):
                 skids = outline[k, i] == INDEX["skid"]
-                d.polygon(_flat(wheels[k, i]), fill=int(colour[k, i]), outline=int(outline[k, i]),
+                d.polygon(_flat(wheels[k, i]), fill=tyre[i], outline=int(outline[k, i]),
                           width=skid_width if skids else 1)
                 for j in np.flatnonzero(has_stripe[k, i]):
                     d.line(_flat(stripes[k, i, j]), fill=INDEX["stripe"], width=1)
-            for i in np.flatnonzero(has_arrow[k]):
-                d.polygon(_flat(arrows[k, i]), fill=int(colour[k, i]))
+            for j in np.flatnonzero(has_arrow[k]):
+                d.polygon(_flat(arrows[k, j]), fill=INDEX["spin"])
             d.polygon(_flat(heading[k]), fill=INDEX["heading"])
-            text = f"t = {traj.t[row]:.2f} s"
-            box = d.textbbox(clock_xy, text, font=font)
+            text = f"t = {traj.t[row]:.2f} s" + (f"  ({played:g}x)" if played != 1.0 else "")
+            box = d.textbbox(clock_right, text, font=font, anchor="ra")
             d.rectangle((box[0] - 3, box[1] - 2, box[2] + 3, box[3] + 2), fill=INDEX["paper"])
-            d.text(clock_xy, text, fill=INDEX["text"], font=font)
+            d.text(clock_right, text, fill=INDEX["text"], font=font, anchor="ra")
             previous = _write_frame(f, frame, previous, int(plan.delays[k]))
             if progress is not None:
                 progress(k + 1, total)
         f.write(b";")
-    T = traj.duration
     return GifInfo(path=os.fspath(path), frames=total, states=len(traj.t), size=size, duration=T,
-                   delay_cs=int(plan.delays.sum()), fps=total / T if T > 0 else 0.0, reason=plan.reason)
+                   delay_cs=int(plan.delays.sum()), fps=total / T if T > 0 else 0.0, reason=plan.reason,
+                   speed=played, speed_note=note, enlarged=factor)
 
 
 def _write_header(f: IO[bytes], size: tuple[int, int], palette: list[int]) -> None:
@@ -299,7 +386,7 @@ def _write_header(f: IO[bytes], size: tuple[int, int], palette: list[int]) -> No
     f.write(b"!\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")
 
 
-def _write_frame(f: IO[bytes], frame: object, previous: np.ndarray | None, delay_cs: int) -> np.ndarray:
+def _write_frame(f: IO[bytes], frame: Any, previous: np.ndarray | None, delay_cs: int) -> np.ndarray:
     """Encode one frame as the rectangle that changed since ``previous`` (disposal 1: keep).
 
     Returns this frame's pixels for the next comparison. A frame identical to the one
@@ -318,7 +405,7 @@ def _write_frame(f: IO[bytes], frame: object, previous: np.ndarray | None, delay
         else:
             xs = np.flatnonzero(changed[ys[0]: ys[-1] + 1].any(axis=0))
             box = (int(xs[0]), int(ys[0]), int(xs[-1]) + 1, int(ys[-1]) + 1)
-    part = frame.crop(box) if box != (0, 0, now.shape[1], now.shape[0]) else frame  # type: ignore[attr-defined]
+    part = frame.crop(box) if box != (0, 0, now.shape[1], now.shape[0]) else frame
     # getdata writes the graphic control block (delay in ms -> cs, disposal) and LZW data.
     for chunk in GifImagePlugin.getdata(part, offset=box[:2], duration=delay_cs * 10, disposal=1):
         f.write(chunk)

@@ -18,7 +18,7 @@ swivels fit without changing the shapes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -169,26 +169,41 @@ def wheel_stripes(fp: Footprint, theta: np.ndarray | None = None) -> np.ndarray:
 
 
 def spin_arrows(fp: Footprint, sign: np.ndarray, theta: np.ndarray | None = None) -> np.ndarray:
-    """Triangles (..., n, 3, 2) in B pointing along +x_c or -x_c by the sign of each wheel's speed.
+    """Triangles (..., n, 3, 2) in B inside each tyre, pointing along +x_c or -x_c by the sign of its speed.
 
     ``sign`` is (n,) or (F, n) in {-1, 0, +1}; a wheel at rest (0) gets NaN (nothing to draw).
-    The arrow sits at the wheel's end it points to, showing which way its contact patch
-    pushes the body (a positive omega drives the wheel's x_c forward, DESIGN.md sec. 2).
+    The arrow shows which way the wheel's contact patch drives (a positive omega drives the
+    wheel's x_c forward, DESIGN.md sec. 2). It lies inside the tyre's rectangle, so arrows of
+    wheels that touch never overlap.
     """
     sign = np.asarray(sign, float)
     ang = wheel_angles(fp, theta)
     ha, hw = fp.half[:, 0], fp.half[:, 1]
-    # local triangle for +x_c: tip beyond the wheel's front end, base across the tyre
-    tip_x = ha + 0.9 * hw + 0.15 * ha
-    base_x = ha * 0.55
+    tip_x = 0.8 * ha
+    base_x = -0.45 * ha
     local = np.stack([np.stack([tip_x, np.zeros_like(ha)], -1),
-                      np.stack([base_x, 1.6 * hw], -1),
-                      np.stack([base_x, -1.6 * hw], -1)], axis=-2)  # (n, 3, 2)
+                      np.stack([base_x, 0.7 * hw], -1),
+                      np.stack([base_x, -0.7 * hw], -1)], axis=-2)  # (n, 3, 2)
     s = np.where(sign == 0, np.nan, np.sign(sign))
     local = local * s[..., None, None]  # flips x and y together: a point reflection, still a triangle
     local = local - np.stack([fp.offset, np.zeros_like(fp.offset)], axis=-1)[:, None, :]
     R = rotation(ang)
     return np.einsum("...nij,...nkj->...nki", R, local) + fp.centre[:, None, :]
+
+
+def enlarged(fp: Footprint, factor: float) -> Footprint:
+    """The footprint with every wheel (tyre, stripes, castor trail) ``factor`` times larger about its centre.
+
+    For pictures whose scale would draw the wheels too small to read; the caller says so.
+    """
+    if factor <= 1.0:
+        return fp
+    return replace(fp, half=fp.half * factor, offset=fp.offset * factor, stripes=fp.stripes * factor)
+
+
+def wheel_pixels(fp: Footprint, metres_per_pixel: float) -> float:
+    """Length in pixels of the smallest wheel (2a) at that scale."""
+    return float(np.min(2 * fp.half[:, 0])) / metres_per_pixel if fp.n else float("inf")
 
 
 def castor_angles(fp: Footprint, twist: np.ndarray, theta: np.ndarray | None = None) -> np.ndarray:
@@ -231,26 +246,30 @@ def path_angles(robot: Robot, fp: Footprint, twist: np.ndarray, theta: np.ndarra
     return castor_angles(fp, twist, theta)
 
 
-def trajectory_angles(robot: Robot, fp: Footprint, traj: Trajectory) -> np.ndarray:
-    """Every wheel's drawn angle (N+1, n), radians: the run's own steering and castor swivel
-    angles where the trajectory has them (from a simulation or a CSV), else path_angles."""
+def trajectory_angles(robot: Robot, fp: Footprint, traj: Trajectory, rows: np.ndarray | None = None) -> np.ndarray:
+    """Every wheel's drawn angle (R, n), radians, at ``rows`` of the run (default all N+1):
+    the run's own steering and castor swivel angles where the trajectory has them (from a
+    simulation or a CSV), else path_angles of the twists at those rows."""
+    take = slice(None) if rows is None else rows
     column = {name: i for i, name in enumerate(robot.wheel_names)}
+    twist = traj.twist[take]
     theta = None
     if traj.steer is not None:  # the run's own steering: nothing to recompute from the twist
-        theta = np.broadcast_to(fp.theta, (len(traj.t), fp.n)).copy()
-        theta[:, [column[n] for n in traj.steer_wheels]] = traj.steer
-    angles = path_angles(robot, fp, traj.twist, theta)
+        theta = np.broadcast_to(fp.theta, (len(twist), fp.n)).copy()
+        theta[:, [column[n] for n in traj.steer_wheels]] = traj.steer[take]
+    angles = path_angles(robot, fp, twist, theta)
     if traj.swivel is not None:
-        angles[:, [column[n] for n in traj.castor_wheels]] = traj.swivel
+        angles[:, [column[n] for n in traj.castor_wheels]] = traj.swivel[take]
     return angles
 
 
-def skidding(robot: Robot, traj: Trajectory) -> np.ndarray:
-    """(N+1, n) True where a wheel slides sideways (|side slip| > SKID rad/s)."""
-    out = np.zeros((len(traj.t), len(robot.wheels)), bool)
+def skidding(robot: Robot, traj: Trajectory, rows: np.ndarray | None = None) -> np.ndarray:
+    """(R, n) True where a wheel slides sideways (|side slip| > SKID rad/s), at ``rows`` (default all)."""
+    take = slice(None) if rows is None else rows
+    out = np.zeros((len(traj.t[take]), len(robot.wheels)), bool)
     if traj.side_slip is not None:
         column = {name: i for i, name in enumerate(robot.wheel_names)}
-        out[:, [column[n] for n in traj.side_wheels]] = np.abs(traj.side_slip) > SKID
+        out[:, [column[n] for n in traj.side_wheels]] = np.abs(traj.side_slip[take]) > SKID
     return out
 
 
@@ -279,22 +298,41 @@ def to_world(points: np.ndarray, pose: np.ndarray, per_pose: bool = False) -> np
 def outline_points(fp: Footprint, theta: np.ndarray | None = None) -> np.ndarray:
     """Every corner that bounds the drawn robot in B: (P, 2), or (F, P, 2) for per-frame angles."""
     wheels = wheel_polygons(fp, theta)
-    arrows = spin_arrows(fp, np.ones(fp.n), theta)  # arrows reach a little past the wheels
-    parts = [wheels.reshape(*wheels.shape[:-3], -1, 2), arrows.reshape(*arrows.shape[:-3], -1, 2)]
     body = fp.body if wheels.ndim == 3 else np.broadcast_to(fp.body, (*wheels.shape[:-3], 4, 2))
-    return np.concatenate([body, *parts], axis=-2)
+    return np.concatenate([body, wheels.reshape(*wheels.shape[:-3], -1, 2)], axis=-2)
+
+
+EXTENT_SAMPLES = 1024
+"""Poses at which :func:`extent` places the whole outline (plus the path's extreme rows)."""
+
+
+def extent_rows(poses: np.ndarray, samples: int = EXTENT_SAMPLES) -> np.ndarray:
+    """Rows of a path (N, 3) that bound it: evenly spaced ones and those of its extreme x and y."""
+    n = len(poses)
+    if n <= samples:
+        return np.arange(n)
+    even = np.round(np.linspace(0, n - 1, samples)).astype(np.int64)
+    x, y = poses[:, 0], poses[:, 1]
+    ends = np.array([np.argmin(x), np.argmax(x), np.argmin(y), np.argmax(y)], np.int64)
+    return np.unique(np.concatenate([even, ends]))
 
 
 def extent(fp: Footprint, poses: np.ndarray, theta: np.ndarray | None = None) -> tuple[float, float, float, float]:
-    """(xmin, xmax, ymin, ymax) in m of the robot drawn at every pose (F, 3) along a path.
+    """(xmin, xmax, ymin, ymax) in m of the robot drawn along a path with poses (F, 3).
 
-    ``theta`` may be None (mounting angles), (n,) or (F, n) per-pose wheel angles.
+    ``theta`` may be None (mounting angles), (n,) or (F, n) per-pose wheel angles. The
+    outline is placed at :func:`extent_rows` only (at most about 1000 poses, never an
+    (F, points, 2) array), so the box may miss a part of the robot that pokes out between
+    two sampled poses away from the path's extremes; the path itself is always inside.
     """
     poses = np.asarray(poses, float).reshape(-1, 3)
+    rows = extent_rows(poses)
     per_pose = theta is not None and np.ndim(theta) == 2
-    world = to_world(outline_points(fp, theta), poses, per_pose=per_pose)  # (F, P, 2)
-    return (float(np.nanmin(world[..., 0])), float(np.nanmax(world[..., 0])),
-            float(np.nanmin(world[..., 1])), float(np.nanmax(world[..., 1])))
+    angles = None if theta is None else (np.asarray(theta)[rows] if per_pose else theta)
+    world = to_world(outline_points(fp, angles), poses[rows], per_pose=per_pose)  # (R, P, 2)
+    x, y = poses[:, 0], poses[:, 1]
+    return (float(min(np.nanmin(world[..., 0]), np.min(x))), float(max(np.nanmax(world[..., 0]), np.max(x))),
+            float(min(np.nanmin(world[..., 1]), np.min(y))), float(max(np.nanmax(world[..., 1]), np.max(y))))
 
 
 def equal_limits(box: tuple[float, float, float, float], aspect: float, margin: float = 0.08,

@@ -2,8 +2,13 @@
 
 Left panel: the path in the ground frame with the robot's footprint (body and wheels to
 scale) at the start, at the end and as faint ghosts along the way, heading marks, equal
-axes in metres. Right panels: the wheel speeds (rad/s) and the body twist (u, v in m/s,
-r in rad/s) against time.
+axes in metres. Right panels, sharing the time axis: the wheel speeds (rad/s), the body
+velocity u, v (m/s), the yaw rate r (rad/s, its own panel so it never hides u or v) and, for
+robots with steered wheels or castors, their angles (deg).
+
+Colours follow :mod:`colours` (one meaning each). Fonts, margins and line widths follow the
+picture's size. What is drawn is decimated first (:mod:`decimate`): the path to half a pixel,
+the panels to a few points per pixel column, so the cost does not grow with the run's length.
 
 matplotlib is imported inside the functions (Agg canvas, no pyplot, no global state), so
 importing this module costs nothing and ``wheelsim matrix`` never loads matplotlib.
@@ -12,16 +17,18 @@ Output is deterministic: no date or version in the file.
 
 from __future__ import annotations
 
+import math
 import os
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, OutputError
 from ..model.robot import Robot
 from ..output.atomic import atomic_file
 from ..simulation.trajectory import Trajectory
-from . import draw
+from . import colours as C
+from . import decimate, draw
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -32,26 +39,24 @@ GHOSTS = 5
 X_LABEL = "x [m]  (ground frame, east)"
 Y_LABEL = "y [m]  (north)"
 """REP-103 ground frame names: x east, y north, yaw counter-clockwise from x."""
+MAX_COORD = 1e12
+"""Poses farther than this (m) from the origin are refused: no picture can show a robot there."""
+MIN_WHEEL_PX = 7.0
+"""Wheels shorter than this on screen are drawn enlarged to it (and the picture says so)."""
+PATH_TOL_PX = 0.5
+"""The drawn path stays within this many pixels of the full one."""
+SKID_TOL = draw.SKID
 
-# Colours (RGB 0-255) shared with the GIF so both pictures read the same way.
-PATH = (31, 119, 180)
-BODY_FILL = (176, 196, 222)
-BODY_EDGE = (40, 60, 90)
-HEADING = (255, 127, 14)
-SPIN_FORWARD = (44, 160, 44)
-SPIN_BACKWARD = (214, 39, 40)
-SPIN_NONE = (127, 127, 127)
-SKID = (230, 0, 180)
-"""Outline of a wheel that slides sideways (a skid-steer turning, a car asked to strafe)."""
-STRIPE = (25, 25, 25)
-GHOST = (150, 150, 150)
-LINESTYLES = ("-", "--", ":", "-.")
-"""Wheels with equal speeds (a strafe) would hide each other's lines; styles keep all visible."""
-
-
-def rgb(c: tuple[int, int, int]) -> tuple[float, float, float]:
-    """0-255 RGB -> matplotlib's 0-1 floats."""
-    return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
+# Kept for callers of the old names; every colour comes from colours.py.
+PATH = C.MOTION
+BODY_FILL = C.BODY_FILL
+BODY_EDGE = C.BODY_EDGE
+HEADING = C.HEADING
+SKID = C.SLIP
+STRIPE = C.STRIPE
+GHOST = C.GHOST
+LINESTYLES = C.LINESTYLES
+rgb = C.mpl
 
 
 def check_size(size: tuple[int, int], option: str, minimum: int = 120, maximum: int = 4096) -> tuple[int, int]:
@@ -65,6 +70,44 @@ def check_size(size: tuple[int, int], option: str, minimum: int = 120, maximum: 
     return w, h
 
 
+def check_extension(path: str | os.PathLike[str], ext: str, option: str) -> str:
+    """Refuse a picture path whose extension names another format (``--png out.jpg``).
+
+    A path without an extension is taken as it is; ``ext`` is e.g. ".png" (case ignored).
+    """
+    text = os.fspath(path)
+    given = os.path.splitext(text)[1]
+    if given and given.lower() != ext:
+        raise OptionError(f"{text!r} ends in {given} but this writes {ext[1:].upper()} bytes", source=option,
+                          hint=f"give a path ending in {ext}")
+    return text
+
+
+def check_drawable(traj: Trajectory, path: str | os.PathLike[str] | None = None) -> None:
+    """Refuse a run no picture can show: non-finite poses, or poses beyond :data:`MAX_COORD` m (OutputError).
+
+    The error names no file: the CLI writes pictures through temporary files, and the fault
+    is the run's, whichever picture meets it first. ``path`` is accepted for callers' symmetry.
+    """
+    pose = traj.pose
+    if pose.size == 0:
+        raise OutputError("the run has no poses to draw")
+    # chunked, so a long run's check costs no copy of the whole pose array
+    for start in range(0, len(pose), decimate.CHUNK):
+        part = pose[start: start + decimate.CHUNK]
+        if not np.all(np.isfinite(part)):
+            k = start + int(np.flatnonzero(~np.all(np.isfinite(part), axis=1))[0])
+            raise OutputError(f"cannot draw the run: the pose at t = {traj.t[k]:g} s is not finite "
+                              f"({', '.join(f'{v:g}' for v in pose[k])})",
+                              hint="--no-png --no-gif skip the pictures")
+        far = np.abs(part[:, :2]) > MAX_COORD
+        if far.any():
+            k = start + int(np.flatnonzero(far.any(axis=1))[0])
+            raise OutputError(f"cannot draw the run: it reaches x = {pose[k, 0]:.3g} m, y = {pose[k, 1]:.3g} m, "
+                              f"and a picture cannot show a robot beyond {MAX_COORD:g} m from the origin",
+                              hint="--no-png --no-gif skip the pictures")
+
+
 def new_figure(size: tuple[int, int]) -> Any:
     """A matplotlib Figure of ``size`` pixels on an Agg canvas (no pyplot, no GUI backend)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -75,158 +118,162 @@ def new_figure(size: tuple[int, int]) -> Any:
     return fig
 
 
+def font_scale(size: tuple[int, int], base: tuple[int, int]) -> float:
+    """How much larger than at ``base`` size fonts and lines are drawn (0.55 .. 3)."""
+    return float(np.clip(min(size[0] / base[0], size[1] / base[1]), 0.55, 3.0))
+
+
+def em_px(fontsize: float) -> float:
+    """A font size in points -> pixels at :data:`DPI`."""
+    return fontsize * DPI / 72.0
+
+
+def path_rows(traj: Trajectory, limits: tuple[float, float, float, float], box_px: tuple[float, float]) -> np.ndarray:
+    """Rows of the path to draw in an axes of ``box_px`` pixels showing ``limits`` (within PATH_TOL_PX)."""
+    scale = box_px[0] / (limits[1] - limits[0])
+    return decimate.path_rows(traj.pose[:, :2] * scale, PATH_TOL_PX)
+
+
 def path_axes(ax: Axes, traj: Trajectory, limits: tuple[float, float, float, float], *,
-              faint: bool = False, fontsize: float = 9.0) -> None:
+              faint: bool = False, fontsize: float = 9.0, rows: np.ndarray | None = None, lw: float = 1.0) -> None:
     """Draw what the PNG and the GIF share in the path panel: grid, REP-103 labels, the path.
 
     ``limits`` (xmin, xmax, ymin, ymax) in m are applied as given: the caller made them
     equal-scale for the axes' shape, so aspect stays 'auto' and matplotlib moves nothing.
+    ``rows`` are the path's rows to draw (decimated; default all).
     """
     ax.set_xlim(limits[0], limits[1])
     ax.set_ylim(limits[2], limits[3])
     ax.set_xlabel(X_LABEL, fontsize=fontsize)
     ax.set_ylabel(Y_LABEL, fontsize=fontsize)
-    ax.tick_params(labelsize=fontsize * 0.85)
-    ax.grid(True, color="0.88", linewidth=0.8)
+    ax.tick_params(labelsize=fontsize * 0.85, width=0.8 * lw, length=3.5 * lw)
+    ax.grid(True, color=C.mpl(C.GRID), linewidth=0.8 * lw)
     ax.set_axisbelow(True)
-    xy = traj.pose[:, :2]
-    ax.plot(xy[:, 0], xy[:, 1], color=rgb(PATH), linewidth=1.0 if faint else 1.6,
-            alpha=0.35 if faint else 1.0, linestyle="--" if faint else "-", zorder=1)
-    ax.plot([xy[0, 0]], [xy[0, 1]], marker="o", markersize=4, color=rgb(PATH), zorder=1)
+    for spine in ax.spines.values():
+        spine.set_linewidth(0.8 * lw)
+    xy = traj.pose[:, :2] if rows is None else traj.pose[rows, :2]
+    ax.plot(xy[:, 0], xy[:, 1], color=C.mpl(C.MOTION), linewidth=(1.0 if faint else 1.6) * lw,
+            alpha=0.45 if faint else 1.0, linestyle="--" if faint else "-", zorder=1)
+    ax.plot([xy[0, 0]], [xy[0, 1]], marker="o", markersize=4 * lw, color=C.mpl(C.MOTION), zorder=1)
 
 
 def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np.ndarray | None,
-                    signs: np.ndarray | None, alpha: float, wheel_colours: list[Any] | None, zorder: float) -> None:
+                    signs: np.ndarray | None, skid: np.ndarray | None, style: str, zorder: float, lw: float) -> None:
+    """One footprint: style 'end' (full ink), 'start' (pale, or outline only) or 'ghost'."""
     from matplotlib.collections import LineCollection, PolyCollection
 
     body = draw.to_world(fp.body, pose)
     wheels = draw.to_world(draw.wheel_polygons(fp, theta), pose)
-    ghost = wheel_colours is None
-    ax.add_collection(PolyCollection([body], facecolors=[rgb(GHOST if ghost else BODY_FILL)],
-                                     edgecolors=[rgb(GHOST if ghost else BODY_EDGE)], linewidths=0.8,
-                                     alpha=alpha, zorder=zorder))
-    wc = [rgb(SPIN_NONE)] * fp.n if ghost else wheel_colours
-    ax.add_collection(PolyCollection(list(wheels), facecolors=wc, edgecolors=[rgb(STRIPE)] * fp.n,
-                                     linewidths=0.6, alpha=alpha, zorder=zorder + 0.1))
-    stripes = draw.to_world(draw.wheel_stripes(fp, theta), pose).reshape(-1, 2, 2)
-    stripes = stripes[np.isfinite(stripes).all(axis=(1, 2))]
-    if len(stripes):
-        ax.add_collection(LineCollection(list(stripes), colors=[rgb(STRIPE)], linewidths=0.5,
-                                         alpha=alpha, zorder=zorder + 0.2))
-    ax.add_collection(PolyCollection([draw.to_world(fp.heading, pose)], facecolors=[rgb(HEADING)],
+    if style == "end":
+        fill, edge, alpha = C.BODY_FILL, C.BODY_EDGE, 1.0
+        tyres = [C.mpl(C.WHEEL if d else C.WHEEL_FREE) for d in fp.driven]
+    elif style == "start":
+        fill, edge, alpha = C.PAPER, C.MUTED, 0.9
+        tyres = [C.mpl(C.GHOST)] * fp.n
+    else:
+        fill, edge, alpha = C.GHOST, C.GHOST, 0.35
+        tyres = [C.mpl(C.GHOST)] * fp.n
+    dashed = "--" if style == "start" else "-"
+    ax.add_collection(PolyCollection([body], facecolors=[C.mpl(fill)], edgecolors=[C.mpl(edge)], linewidths=0.9 * lw,
+                                     linestyles=dashed, alpha=alpha, zorder=zorder))
+    # tyres that touch (the seed's mecanum) stay apart by a thin paper-white edge
+    edges = [C.mpl(C.SLIP) if skid is not None and skid[i] else C.mpl(C.PAPER if style == "end" else C.GHOST)
+             for i in range(fp.n)]
+    widths = [2.2 * lw if skid is not None and skid[i] else 0.6 * lw for i in range(fp.n)]
+    ax.add_collection(PolyCollection(list(wheels), facecolors=tyres, edgecolors=edges, linewidths=widths,
+                                     alpha=alpha, zorder=zorder + 0.1))
+    if style == "end":
+        stripes = draw.to_world(draw.wheel_stripes(fp, theta), pose).reshape(-1, 2, 2)
+        stripes = stripes[np.isfinite(stripes).all(axis=(1, 2))]
+        if len(stripes):
+            ax.add_collection(LineCollection(list(stripes), colors=[C.mpl(C.STRIPE)], linewidths=0.5 * lw,
+                                             zorder=zorder + 0.2))
+        if signs is not None:
+            arrows = draw.to_world(draw.spin_arrows(fp, signs, theta), pose)
+            keep = np.isfinite(arrows).all(axis=(1, 2))
+            if keep.any():
+                ax.add_collection(PolyCollection(list(arrows[keep]), facecolors=[C.mpl(C.SPIN)], edgecolors="none",
+                                                 zorder=zorder + 0.4))
+    ax.add_collection(PolyCollection([draw.to_world(fp.heading, pose)],
+                                     facecolors=[C.mpl(C.HEADING if style == "end" else C.GHOST if style == "ghost"
+                                                       else C.MUTED)],
                                      edgecolors="none", alpha=alpha, zorder=zorder + 0.3))
-    if signs is not None:
-        arrows = draw.to_world(draw.spin_arrows(fp, signs, theta), pose)
-        keep = np.isfinite(arrows).all(axis=(1, 2))
-        colours = [rgb(SPIN_FORWARD if s > 0 else SPIN_BACKWARD) for s in signs[keep]]
-        if keep.any():
-            ax.add_collection(PolyCollection(list(arrows[keep]), facecolors=colours, edgecolors="none",
-                                             alpha=alpha, zorder=zorder + 0.4))
 
 
-def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 640),
-               theta: np.ndarray | None = None, path: np.ndarray | None = None) -> Any:
-    """The PNG's matplotlib Figure (for callers that want to add to it before saving).
+def _travel(pose: np.ndarray, size: float) -> float:
+    """Path length plus heading change times half the robot's size (m), in chunks."""
+    total = 0.0
+    for start in range(0, len(pose) - 1, decimate.CHUNK):
+        d = np.diff(pose[start: start + decimate.CHUNK + 1], axis=0)
+        total += float(np.sum(np.hypot(d[:, 0], d[:, 1])) + np.sum(np.abs(d[:, 2])) * size / 2)
+    return total
 
-    ``theta`` optionally gives per-state wheel angles (N+1, n) in radians (steering).
-    ``path`` optionally gives a path (P, 2) in m to draw under the trail (``wheelsim follow``).
+
+def _boxes_overlap(a: tuple[float, float, float, float], b: tuple[float, float, float, float]) -> bool:
+    return a[0] < b[1] and b[0] < a[1] and a[2] < b[3] and b[2] < a[3]
+
+
+def _bbox(points: np.ndarray) -> tuple[float, float, float, float]:
+    p = points.reshape(-1, 2)
+    p = p[np.isfinite(p).all(axis=1)]
+    return float(p[:, 0].min()), float(p[:, 0].max()), float(p[:, 1].min()), float(p[:, 1].max())
+
+
+def _place_label(ax: Axes, text: str, around: tuple[float, float, float, float],
+                 avoid: list[tuple[float, float, float, float]], mpp: float, fontsize: float, colour: Any) -> None:
+    """Put ``text`` just outside the box ``around`` (below, above, left, right: the first free side).
+
+    ``avoid`` are boxes (data units) the label must not cover; ``mpp`` is metres per pixel.
     """
-    fp = draw.footprint(robot)
-    n_states = len(traj.t)
-    angles = draw.trajectory_angles(robot, fp, traj) if theta is None else draw.path_angles(robot, fp, traj.twist, theta)
-    signs = draw.wheel_signs(fp, traj.wheels, traj.omega)
-    fig = new_figure(size)
-    # Path panel on the left, square-ish; two time panels stacked on the right.
-    grid = fig.add_gridspec(2, 2, width_ratios=[1.0, 1.05], left=0.07, right=0.93, bottom=0.09,
-                            top=0.90, wspace=0.28, hspace=0.42)
-    ax = fig.add_subplot(grid[:, 0])
-    # The gridspec fixes the axes' box (no layout engine), so its shape is known before drawing.
-    pos = ax.get_position()
-    box = draw.extent(fp, traj.pose, angles)
-    if path is not None:  # the asked path stays in view even where the robot did not get
-        box = (min(box[0], float(path[:, 0].min())), max(box[1], float(path[:, 0].max())),
-               min(box[2], float(path[:, 1].min())), max(box[3], float(path[:, 1].max())))
-    limits = draw.equal_limits(box, (pos.width * size[0]) / (pos.height * size[1]), minimum=4 * fp.size / 3)
-    path_axes(ax, traj, limits)
-    if path is not None:
-        ax.plot(path[:, 0], path[:, 1], color="0.55", linewidth=3.0, alpha=0.45, zorder=0.5, label="path asked")
-    ax.set_title("path (footprint to scale; start, ghosts, end)", fontsize=9)
-
-    import matplotlib as mpl
-
-    cycle = [c["color"] for c in mpl.rcParams["axes.prop_cycle"]]
-    wheel_colours = [cycle[i % len(cycle)] for i in range(fp.n)]
-    # Ghosts and heading marks only where the robot has moved clear of itself: a path shorter
-    # than the robot would just stack them into a dark smudge.
-    steps = np.diff(traj.pose, axis=0)
-    travel = float(np.sum(np.hypot(steps[:, 0], steps[:, 1])) + np.sum(np.abs(steps[:, 2])) * fp.size / 2)
-    clear = int(np.clip(np.floor(travel / fp.size), 0, GHOSTS))
-    ghosts = np.unique(np.round(np.linspace(0, n_states - 1, clear + 2)).astype(int))[1:-1] if clear else []
-    for k in ghosts:
-        _draw_footprint(ax, fp, traj.pose[k], theta=angles[k], signs=None, alpha=0.3, wheel_colours=None, zorder=2)
-    _draw_footprint(ax, fp, traj.pose[0], theta=angles[0], signs=None, alpha=0.55, wheel_colours=None, zorder=3)
-    _draw_footprint(ax, fp, traj.pose[-1], theta=angles[-1], signs=signs[-1], alpha=1.0,
-                    wheel_colours=wheel_colours, zorder=4)
-    # Heading marks along the path: short arrows in the direction the body faces.
-    n_marks = int(np.clip(np.floor(2 * travel / fp.size), 0, 12))
-    if n_marks >= 2:
-        marks = np.unique(np.round(np.linspace(0, n_states - 1, n_marks + 1)).astype(int))
-        length = 0.3 * fp.size
-        psi = traj.pose[marks, 2]
-        ax.quiver(traj.pose[marks, 0], traj.pose[marks, 1], np.cos(psi) * length, np.sin(psi) * length,
-                  angles="xy", scale_units="xy", scale=1.0, color=rgb(HEADING), width=0.004, zorder=5)
-    ax.annotate("start", traj.pose[0, :2], xytext=(-6, -10), textcoords="offset points", fontsize=8,
-                ha="right", color="0.3", zorder=6)
-
-    t = traj.t
-    ws = fig.add_subplot(grid[0, 1])
-    col = {name: j for j, name in enumerate(traj.wheels)}
-    for i, name in enumerate(fp.names):
-        if name in col:
-            ws.plot(t, traj.omega[:, col[name]], color=wheel_colours[i], linewidth=1.4,
-                    label=f"{i} {name}", drawstyle="steps-post", linestyle=LINESTYLES[i % len(LINESTYLES)])
-    ws.set_title("wheel speeds", fontsize=9)
-    ws.set_ylabel("omega [rad/s]", fontsize=9)
-    ws.set_xlabel("t [s]", fontsize=9)
-    _time_axes(ws, t)
-    if traj.wheels:
-        ws.legend(fontsize=7, loc="best", ncol=2 if len(traj.wheels) > 3 else 1, framealpha=0.8)
-
-    tw = fig.add_subplot(grid[1, 1], sharex=ws)
-    tw.plot(t, traj.twist[:, 0], color="tab:blue", linewidth=1.4, label="u forward [m/s]", drawstyle="steps-post")
-    tw.plot(t, traj.twist[:, 1], color="tab:orange", linewidth=1.4, label="v left [m/s]", drawstyle="steps-post")
-    tw.set_ylabel("u, v [m/s]", fontsize=9)
-    tw.set_xlabel("t [s]", fontsize=9)
-    tw.set_title("body twist", fontsize=9)
-    _time_axes(tw, t)
-    yaw = tw.twinx()
-    yaw.plot(t, traj.twist[:, 2], color="tab:green", linewidth=1.4, linestyle="--", label="r yaw [rad/s]",
-             drawstyle="steps-post")
-    yaw.set_ylabel("r [rad/s]", fontsize=9)
-    yaw.tick_params(labelsize=8)
-    _align_zero(tw, yaw, traj.twist[:, 2])
-    lines = tw.get_lines() + yaw.get_lines()
-    tw.legend(lines, [ln.get_label() for ln in lines], fontsize=7, loc="best", framealpha=0.8)
-
-    x, y, psi_end = traj.pose[-1]
-    fig.suptitle(f"{robot.name}: {traj.duration:g} s, final pose x = {_fixed(x, 3)} m, y = {_fixed(y, 3)} m, "
-                 f"psi = {_fixed(np.degrees(psi_end), 1)} deg", fontsize=11)
-    return fig
+    w = (0.6 * len(text) + 0.8) * em_px(fontsize) * mpp
+    h = 1.4 * em_px(fontsize) * mpp
+    cx, cy = (around[0] + around[1]) / 2, (around[2] + around[3]) / 2
+    pad = 0.4 * em_px(fontsize) * mpp
+    candidates = [
+        (cx, around[2] - pad - h / 2),   # below
+        (cx, around[3] + pad + h / 2),   # above
+        (around[0] - pad - w / 2, cy),   # left
+        (around[1] + pad + w / 2, cy),   # right
+    ]
+    xlim, ylim = ax.get_xlim(), ax.get_ylim()
+    best = candidates[0]
+    for x, y in candidates:
+        box = (x - w / 2, x + w / 2, y - h / 2, y + h / 2)
+        inside = xlim[0] <= box[0] and box[1] <= xlim[1] and ylim[0] <= box[2] and box[3] <= ylim[1]
+        if inside and not any(_boxes_overlap(box, b) for b in avoid):
+            best = (x, y)
+            break
+    ax.text(best[0], best[1], text, ha="center", va="center", fontsize=fontsize, color=colour, zorder=7)
 
 
-def _fixed(value: float, digits: int) -> str:
-    """``value`` to ``digits`` decimals without a minus sign on a rounded zero ("-0.000")."""
-    text = f"{value:.{digits}f}"
-    return text[1:] if text.startswith("-") and float(text) == 0 else text
+def _group_equal(values: np.ndarray, tol: float = 1e-9) -> list[list[int]]:
+    """Columns of ``values`` (R, k) that are equal (to ``tol`` times their scale), grouped, first-seen order."""
+    groups: list[list[int]] = []
+    scale = max(1.0, float(np.nanmax(np.abs(values)))) if values.size else 1.0
+    for j in range(values.shape[1]):
+        for g in groups:
+            if np.allclose(values[:, g[0]], values[:, j], rtol=0.0, atol=tol * scale, equal_nan=True):
+                g.append(j)
+                break
+        else:
+            groups.append([j])
+    return groups
 
 
-def _time_axes(ax: Axes, t: np.ndarray) -> None:
-    ax.grid(True, color="0.9", linewidth=0.8)
-    ax.tick_params(labelsize=8)
-    if len(t) > 1 and t[-1] > t[0]:
-        ax.set_xlim(t[0], t[-1])
-    values = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in ax.get_lines()] or [np.zeros(1)])
+def _series(ax: Axes, t: np.ndarray, values: np.ndarray, labels: list[str], *, drawstyle: str, lw: float,
+            fontsize: float, legend_x: float) -> None:
+    """Draw series (R, k) told apart by line style and markers; equal ones as one line labelled 'a = b'."""
+    groups = _group_equal(values)
+    for n, g in enumerate(groups):
+        style = C.LINESTYLES[n % len(C.LINESTYLES)]
+        marker = C.MARKERS[n % len(C.MARKERS)] if len(groups) > len(C.LINESTYLES) else ""
+        label = "\n= ".join(labels[j] for j in g)  # equal lines: one line, every name
+        ax.plot(t, values[:, g[0]], color=C.mpl(C.INK), linewidth=1.3 * lw, linestyle=style, label=label,
+                drawstyle=drawstyle, marker=marker or None, markersize=3.5 * lw,
+                markevery=(n / max(1, len(groups)) * 0.1 + 0.02, 0.1) if marker else None)
     _pad_limits(ax, values)
+    ax.legend(fontsize=fontsize * 0.8, loc="upper left", bbox_to_anchor=(legend_x, 1.0), frameon=False,
+              borderaxespad=0.0, handlelength=2.6)
 
 
 def _pad_limits(ax: Axes, values: np.ndarray) -> None:
@@ -238,50 +285,190 @@ def _pad_limits(ax: Axes, values: np.ndarray) -> None:
     ax.set_ylim(lo - 0.12 * span, hi + 0.12 * span)
 
 
-NOISE = 1e-9  # |value| below this on a twist panel is rounding noise
+def _fixed(value: float, digits: int) -> str:
+    """``value`` to ``digits`` decimals without a minus sign on a rounded zero ("-0.000")."""
+    text = f"{value:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
 
 
-def _align_zero(left: Axes, right: Axes, values: np.ndarray) -> None:
-    """Scale the right axis so both zero lines are one line and both data sets fill the panel.
+def steering_columns(robot: Robot, fp: draw.Footprint) -> list[int]:
+    """Wheels whose angle changes along a run: steered wheels and castors (file order)."""
+    return [i for i, k in enumerate(fp.kind) if k in ("steered", "castor")]
 
-    The right values are mapped onto the left scale by the ratio of the largest magnitudes,
-    the left limits are padded around both, and the right limits are the left ones scaled back.
+
+def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 640),
+               theta: np.ndarray | None = None) -> Any:
+    """The PNG's matplotlib Figure (for callers that want to add to it before saving).
+
+    ``theta`` optionally gives per-state wheel angles (N+1, n) in radians (steering).
     """
-    lvals = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in left.get_lines()] or [np.zeros(1)])
-    lvals, values = lvals[np.isfinite(lvals)], values[np.isfinite(values)]
-    lmax = float(np.max(np.abs(lvals))) if lvals.size else 0.0
-    rmax = float(np.max(np.abs(values))) if values.size else 0.0
-    # rounding noise (r ~ 1e-16 from pinv on a straight run) is zero, not a scale to blow up
-    lmax, rmax = (0.0 if m < NOISE else m for m in (lmax, rmax))
-    if lmax > 0 and rmax > 0:
-        k = rmax / lmax
-    elif rmax > 0:
-        k = rmax / 0.1  # no translation: the left scale is _pad_limits' +-0.1 default
-    else:
-        k = 1.0
-    _pad_limits(left, np.concatenate([lvals, values / k]))
-    lo, hi = left.get_ylim()
-    right.set_ylim(lo * k, hi * k)
+    w_px, h_px = size
+    k = font_scale(size, (1280, 640))
+    fs = 9.0 * k
+    lw = k
+    em = em_px(fs)
+    fp = draw.footprint(robot)
+    n_states = len(traj.t)
+    ext_rows = draw.extent_rows(traj.pose)
+    ext_angles = (draw.trajectory_angles(robot, fp, traj, ext_rows) if theta is None
+                  else draw.path_angles(robot, fp, traj.twist[ext_rows], np.asarray(theta)[ext_rows]))
+    fig = new_figure(size)
+
+    steer_cols = steering_columns(robot, fp)
+    panels = ["omega", "uv", "r"] + (["steer"] if steer_cols else [])
+    labels_w = [f"{i} {name}" for i, name in enumerate(fp.names)]
+    longest = max([len(s) for s in labels_w] + [14])
+    legend_w = min(0.3 * w_px, (0.5 * (longest + 2) + 3.5) * em * 0.8)
+    top, bottom = 4.4 * em, 3.3 * em
+    left = 6.2 * em
+    split = 0.46 * w_px
+    # Path panel: left part, square-ish, equal axes.
+    path_box = (left, bottom, split - left - 1.0 * em, h_px - top - bottom)
+    ax = fig.add_axes((path_box[0] / w_px, path_box[1] / h_px, path_box[2] / w_px, path_box[3] / h_px))
+    aspect = path_box[2] / path_box[3]
+    limits = draw.equal_limits(draw.extent(fp, traj.pose, ext_angles), aspect, minimum=4 * fp.size / 3)
+    mpp = (limits[1] - limits[0]) / path_box[2]  # metres per pixel
+    small = draw.wheel_pixels(fp, mpp)
+    factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
+    fp_draw = draw.enlarged(fp, factor)
+    rows = path_rows(traj, limits, (path_box[2], path_box[3]))
+    path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw)
+    title = "path: footprint to scale at start (dashed), ghosts, end"
+    if factor > 1.0:
+        title = f"path: wheels drawn {factor:.3g}x larger to be seen"
+    ax.set_title(title, fontsize=fs, loc="left")
+
+    steps = traj.pose
+    travel = _travel(steps, fp.size)
+    clear = int(np.clip(np.floor(travel / fp.size), 0, GHOSTS))
+    ghosts: np.ndarray = (np.unique(np.round(np.linspace(0, n_states - 1, clear + 2)).astype(int))[1:-1] if clear
+                          else np.zeros(0, int))
+    marks_rows = np.unique(np.r_[0, n_states - 1, ghosts]).astype(np.int64)
+    angles = (draw.trajectory_angles(robot, fp, traj, marks_rows) if theta is None
+              else draw.path_angles(robot, fp, traj.twist[marks_rows], np.asarray(theta)[marks_rows]))
+    at = {int(r): i for i, r in enumerate(marks_rows)}
+    signs_end = draw.wheel_signs(fp, traj.wheels, traj.omega[-1:])[0]
+    skid_end = draw.skidding(robot, traj, np.array([n_states - 1]))[0]
+    for g in ghosts:
+        _draw_footprint(ax, fp_draw, traj.pose[g], theta=angles[at[int(g)]], signs=None, skid=None, style="ghost",
+                        zorder=2, lw=lw)
+    _draw_footprint(ax, fp_draw, traj.pose[0], theta=angles[0], signs=None, skid=None, style="start", zorder=3, lw=lw)
+    _draw_footprint(ax, fp_draw, traj.pose[-1], theta=angles[-1], signs=signs_end, skid=skid_end, style="end",
+                    zorder=4, lw=lw)
+    start_box = _bbox(draw.to_world(draw.outline_points(fp_draw, angles[0]), traj.pose[0]))
+    end_box = _bbox(draw.to_world(draw.outline_points(fp_draw, angles[-1]), traj.pose[-1]))
+    # Heading marks along the path, away from the start and end footprints they would cover.
+    n_marks = int(np.clip(np.floor(2 * travel / fp.size), 0, 12))
+    if n_marks >= 2:
+        marks = np.unique(np.round(np.linspace(0, n_states - 1, n_marks + 1)).astype(int))
+        xy = traj.pose[marks, :2]
+        free = np.array([not any(b[0] <= p[0] <= b[1] and b[2] <= p[1] <= b[3] for b in (start_box, end_box)) for p in xy])
+        marks = marks[free]
+        if len(marks):
+            length = 0.3 * fp.size
+            psi = traj.pose[marks, 2]
+            ax.quiver(traj.pose[marks, 0], traj.pose[marks, 1], np.cos(psi) * length, np.sin(psi) * length,
+                      angles="xy", scale_units="xy", scale=1.0, color=C.mpl(C.HEADING), width=0.004, zorder=5)
+    _place_label(ax, "start", start_box, [end_box], mpp, fs * 0.9, C.mpl(C.MUTED))
+    _place_label(ax, "end", end_box, [start_box], mpp, fs * 0.9, C.mpl(C.INK))
+
+    # Time panels, stacked on the right, sharing t; only the lowest shows the t ticks.
+    x0 = split + 5.6 * em
+    width = w_px - x0 - legend_w - 0.8 * em
+    gap = 1.1 * em
+    weights = {"omega": 1.4, "uv": 1.0, "r": 0.8, "steer": 1.0}
+    total = sum(weights[p] for p in panels)
+    avail = h_px - top - bottom - gap * (len(panels) - 1)
+    y = h_px - top
+    axes: dict[str, Axes] = {}
+    for p in panels:
+        hgt = avail * weights[p] / total
+        y -= hgt
+        axes[p] = fig.add_axes((x0 / w_px, y / h_px, width / w_px, hgt / h_px),
+                               sharex=axes.get("omega"))
+        y -= gap
+    cols = max(1, int(width))
+    t = traj.t
+    drawstyle = "default" if traj.interp == "linear" else "steps-post"
+    legend_x = 1.0 + 0.6 * em / width
+
+    ws = axes["omega"]
+    if traj.wheels:
+        r_om = decimate.column_rows(t, traj.omega, cols)
+        col = {name: j for j, name in enumerate(traj.wheels)}
+        order = [i for i, name in enumerate(fp.names) if name in col]
+        _series(ws, t[r_om], traj.omega[r_om][:, [col[fp.names[i]] for i in order]], [labels_w[i] for i in order],
+                drawstyle=drawstyle, lw=lw, fontsize=fs, legend_x=legend_x)
+    ws.set_ylabel("omega [rad/s]", fontsize=fs)
+    ws.set_title("wheel speeds" + ("" if drawstyle == "steps-post" else " (interpolated linearly)"), fontsize=fs,
+                 loc="left")
+    r_tw = decimate.column_rows(t, traj.twist, cols)
+    _series(axes["uv"], t[r_tw], traj.twist[r_tw][:, :2], ["u forward", "v left"], drawstyle=drawstyle, lw=lw,
+            fontsize=fs, legend_x=legend_x)
+    axes["uv"].set_ylabel("u, v [m/s]", fontsize=fs)
+    _series(axes["r"], t[r_tw], traj.twist[r_tw][:, 2:3], ["r yaw"], drawstyle=drawstyle, lw=lw, fontsize=fs,
+            legend_x=legend_x)
+    axes["r"].set_ylabel("r [rad/s]", fontsize=fs)
+    if steer_cols:
+        r_st = decimate.column_rows(t, traj.twist, cols)
+        st = (draw.trajectory_angles(robot, fp, traj, r_st) if theta is None
+              else draw.path_angles(robot, fp, traj.twist[r_st], np.asarray(theta)[r_st]))
+        _series(axes["steer"], t[r_st], np.degrees(st[:, steer_cols]), [labels_w[i] for i in steer_cols],
+                drawstyle="default", lw=lw, fontsize=fs, legend_x=legend_x)
+        axes["steer"].set_ylabel("steering [deg]", fontsize=fs)
+    for p, a in axes.items():
+        a.grid(True, color=C.mpl(C.GRID), linewidth=0.8 * lw)
+        a.tick_params(labelsize=fs * 0.85, width=0.8 * lw, length=3.5 * lw)
+        for spine in a.spines.values():
+            spine.set_linewidth(0.8 * lw)
+        if len(t) > 1 and t[-1] > t[0]:
+            a.set_xlim(t[0], t[-1])
+        if p != panels[-1]:
+            a.tick_params(labelbottom=False)
+    axes[panels[-1]].set_xlabel("t [s]", fontsize=fs)
+
+    x, y_end, psi_end = traj.pose[-1]
+    fig.suptitle(f"{robot.name}: {traj.duration:g} s, final pose x = {_fixed(x, 3)} m, y = {_fixed(y_end, 3)} m, "
+                 f"psi = {_fixed(np.degrees(psi_end), 1)} deg", fontsize=fs * 1.2, y=1 - 0.35 * em / h_px, va="top")
+    return fig
 
 
 def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
-              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None,
-              follow_path: np.ndarray | None = None) -> None:
+              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None) -> None:
     """Write the PNG of a run to ``path`` atomically (temporary file beside it, then rename).
 
     Args:
         traj: the run (t, pose, twist, omega of its driven wheels).
         robot: the robot that made it (shapes and wheel names).
-        path: target file; its directory must exist and be writable (else OutputError).
-        size: (width, height) in pixels.
+        path: target file ending in .png (or no extension); its directory must exist and be
+            writable (else OutputError). Another extension is an OptionError.
+        size: (width, height) in pixels; fonts and lines scale with it.
         theta: optional per-state wheel angles (N+1, n), radians, for steered wheels.
-        follow_path: optional path (P, 2), m, drawn under the trail (``wheelsim follow``).
+
+    Raises:
+        OutputError: the run cannot be drawn (non-finite poses, or beyond 1e12 m).
     """
     size = check_size(size, "--png-size")
-    fig = figure_png(traj, robot, size, theta, follow_path)
+    check_extension(path, ".png", "path")
+    check_drawable(traj, path)
+    fig = figure_png(traj, robot, size, theta)
     with atomic_file(os.fspath(path), "wb") as f:
         # No Software/date chunks: the same run gives the same bytes.
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
+
+
+def _label_spot(centre: np.ndarray, outward: np.ndarray, avoid_dirs: list[np.ndarray], reach: float) -> np.ndarray:
+    """Where a wheel's label goes: as outward as possible, at least 50 degrees from ``avoid_dirs``."""
+    best, best_score = None, -math.inf
+    for ang in np.radians(np.arange(0, 360, 15)):
+        d = np.array([math.cos(ang), math.sin(ang)])
+        if any(np.dot(d, a) > math.cos(math.radians(50)) for a in avoid_dirs):
+            continue
+        score = float(np.dot(d, outward))
+        if score > best_score:
+            best, best_score = d, score
+    d = outward if best is None else best
+    return centre + d * reach
 
 
 def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[int, int] = (640, 640)) -> None:
@@ -289,54 +476,72 @@ def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[
 
     Body frame B drawn with x (forward) to the right and y (left) up. Each wheel
     to scale at (dx, dy, theta) with its roller stripes, its number and name (file order =
-    matrix rows = --omega order), and an arrow for the direction its contact patch pushes the
-    body when it spins forward (positive omega): along x_c + tan(phi) y_c for rollers (the
+    matrix rows = --omega order), and a blue arrow for the direction its contact patch pushes
+    the body when it spins forward (positive omega): along x_c + tan(phi) y_c for rollers (the
     direction of its row of M), along x_c for fixed and steered wheels. Castors push nothing.
+    Labels sit beside each wheel away from its arrow and its tyre.
     """
     from matplotlib.collections import LineCollection, PolyCollection
 
     size = check_size(size, "--png-size")
+    check_extension(path, ".png", "path")
+    k = font_scale(size, (640, 640))
+    fs, lw = 9.0 * k, k
     fp = draw.footprint(robot)
     fig = new_figure(size)
     ax = fig.add_axes((0.12, 0.1, 0.84, 0.8))
     pos = ax.get_position()
-    reach = float(np.max(np.abs(draw.outline_points(fp)))) * 1.6
+    reach = float(np.max(np.abs(draw.outline_points(fp)))) * 1.7
     limits = draw.equal_limits((-reach, reach, -reach, reach), (pos.width * size[0]) / (pos.height * size[1]),
                                margin=0.02, minimum=0.0)
     ax.set_xlim(limits[0], limits[1])
     ax.set_ylim(limits[2], limits[3])
-    ax.set_xlabel("x_B [m]  (forward)", fontsize=9)
-    ax.set_ylabel("y_B [m]  (left)", fontsize=9)
-    ax.grid(True, color="0.9", linewidth=0.8)
+    ax.set_xlabel("x_B [m]  (forward)", fontsize=fs)
+    ax.set_ylabel("y_B [m]  (left)", fontsize=fs)
+    ax.tick_params(labelsize=fs * 0.85)
+    ax.grid(True, color=C.mpl(C.GRID), linewidth=0.8 * lw)
     ax.set_axisbelow(True)
-    ax.add_collection(PolyCollection([fp.body], facecolors=[rgb(BODY_FILL)], edgecolors=[rgb(BODY_EDGE)], linewidths=1.0))
-    ax.add_collection(PolyCollection([fp.heading], facecolors=[rgb(HEADING)], edgecolors="none"))
-    import matplotlib as mpl
-
-    cycle = [c["color"] for c in mpl.rcParams["axes.prop_cycle"]]
-    ax.add_collection(PolyCollection(list(draw.wheel_polygons(fp)), facecolors=[cycle[i % len(cycle)] for i in range(fp.n)],
-                                     edgecolors=[rgb(STRIPE)] * fp.n, linewidths=0.8, alpha=0.9))
-    stripes = draw.wheel_stripes(fp).reshape(-1, 2, 2)
+    mpp = (limits[1] - limits[0]) / (pos.width * size[0])
+    small = draw.wheel_pixels(fp, mpp)
+    factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
+    fpd = draw.enlarged(fp, factor)
+    ax.add_collection(PolyCollection([fp.body], facecolors=[C.mpl(C.BODY_FILL)], edgecolors=[C.mpl(C.BODY_EDGE)],
+                                     linewidths=1.0 * lw))
+    ax.add_collection(PolyCollection(list(draw.wheel_polygons(fpd)),
+                                     facecolors=[C.mpl(C.WHEEL if d else C.WHEEL_FREE) for d in fp.driven],
+                                     edgecolors=[C.mpl(C.PAPER)] * fp.n, linewidths=0.8 * lw, zorder=2))
+    stripes = draw.wheel_stripes(fpd).reshape(-1, 2, 2)
     stripes = stripes[np.isfinite(stripes).all(axis=(1, 2))]
     if len(stripes):
-        ax.add_collection(LineCollection(list(stripes), colors=[rgb(STRIPE)], linewidths=0.7))
+        ax.add_collection(LineCollection(list(stripes), colors=[C.mpl(C.STRIPE)], linewidths=0.7 * lw, zorder=2.1))
     w = robot.arrays()
-    length = 0.45 * reach
+    length = 0.42 * reach
+    # body axes from the origin, labelled at their tips (no heading mark on top of them)
+    for vec, name in (((0.28 * reach, 0.0), "x_B"), ((0.0, 0.28 * reach), "y_B")):
+        ax.annotate("", xy=vec, xytext=(0, 0), arrowprops={"arrowstyle": "->", "color": C.mpl(C.MUTED),
+                                                           "linewidth": 1.0 * lw}, zorder=3)
+        ax.text(vec[0] * 1.08 + (0.0 if vec[0] else 0.02 * reach), vec[1] * 1.08 + (0.0 if vec[1] else -0.05 * reach),
+                name, fontsize=fs * 0.85, color=C.mpl(C.MUTED), ha="left", va="center", zorder=3)
     for i, name in enumerate(fp.names):
         cx, cy = fp.centre[i]
+        avoid = []
+        axis = np.array([math.cos(fp.theta[i]), math.sin(fp.theta[i])])
+        avoid += [axis, -axis]  # the tyre runs along its axis
         if fp.kind[i] != "castor" and fp.driven[i]:
             local = np.array([1.0, np.tan(w.phi[i]) if fp.kind[i] == "roller" else 0.0])
             c, s = np.cos(fp.theta[i]), np.sin(fp.theta[i])
             push = np.array([c * local[0] - s * local[1], s * local[0] + c * local[1]])
-            push = push / np.linalg.norm(push) * length
-            ax.annotate("", xy=(cx + push[0], cy + push[1]), xytext=(cx, cy),
-                        arrowprops={"arrowstyle": "-|>", "color": rgb(SPIN_FORWARD), "linewidth": 1.6}, zorder=5)
-        out = np.array([cx, cy]) / (np.hypot(cx, cy) or 1.0)
-        ax.annotate(f"{i} {name}\n({fp.kind[i]}{'' if fp.driven[i] else ', free'})", (cx, cy),
-                    xytext=(cx + out[0] * 0.35 * reach, cy + out[1] * 0.35 * reach - 0.12 * reach),
-                    fontsize=8, ha="center", va="center", color="0.15", zorder=6)
-    ax.annotate("", xy=(0.3 * reach, 0), xytext=(0, 0), arrowprops={"arrowstyle": "->", "color": "0.3"})
-    ax.annotate("", xy=(0, 0.3 * reach), xytext=(0, 0), arrowprops={"arrowstyle": "->", "color": "0.3"})
-    ax.set_title(f"{robot.name}: wheels in file order; green arrows: push on the body for omega > 0", fontsize=9)
+            push = push / np.linalg.norm(push)
+            avoid.append(push)
+            ax.annotate("", xy=(cx + push[0] * length, cy + push[1] * length), xytext=(cx, cy),
+                        arrowprops={"arrowstyle": "-|>", "color": C.mpl(C.MOTION), "linewidth": 1.8 * lw}, zorder=5)
+        outward = np.array([cx, cy]) / (np.hypot(cx, cy) or 1.0)
+        spot = _label_spot(np.array([cx, cy]), outward, avoid, 0.3 * reach)
+        ax.text(spot[0], spot[1], f"{i} {name}\n({fp.kind[i]}{'' if fp.driven[i] else ', free'})",
+                fontsize=fs * 0.85, ha="center", va="center", color=C.mpl(C.INK), zorder=6,
+                bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.8})
+    note = f"; wheels drawn {factor:.3g}x larger" if factor > 1 else ""
+    ax.set_title(f"{robot.name}: wheels in file order; blue arrows: push on the body for omega > 0{note}",
+                 fontsize=fs)
     with atomic_file(os.fspath(path), "wb") as f:
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})

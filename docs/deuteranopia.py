@@ -1,0 +1,33 @@
+"""Show pictures as a person with deuteranopia sees them (Machado et al. 2009, severity 1).
+
+    .venv/bin/python docs/deuteranopia.py docs/img/*.png docs/img/*.gif
+
+writes NAME.deut.png beside each input (a GIF's middle frame), for looking at by eye.
+Output goes to out/deuteranopia/ when the input is under docs/img (git keeps none of it).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+from wheelsim.pictures.colours import deuteranopia
+
+
+def main(paths: list[str]) -> None:
+    out = Path("out/deuteranopia")
+    out.mkdir(parents=True, exist_ok=True)
+    for name in paths:
+        im = Image.open(name)
+        if getattr(im, "n_frames", 1) > 1:
+            im.seek(im.n_frames // 2)
+        rgb = np.asarray(im.convert("RGB"))
+        target = out / (Path(name).stem + ".deut.png")
+        Image.fromarray(deuteranopia(rgb)).save(target)
+        print(target)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,172 @@
+"""The HTML player in a real headless browser: Debian's Chromium driven by Selenium.
+
+The page is loaded from a file (no server, no network), the slider is moved with the
+keyboard as a person would, and the robot drawn on the page's robot layer is measured in
+pixels: its centre and its heading mark must be where the run's CSV says the pose is.
+``make test`` installs Chromium and its driver (apt) and Selenium (the test extras); under
+CI (CI=true) a missing browser fails this test instead of skipping it.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from wheelsim.output import csvfile
+from wheelsim.pictures.html import write_html
+
+from tests.test_pictures import MECANUM, closed_form
+
+CHROMIUM = "/usr/bin/chromium"
+DRIVER = "/usr/bin/chromedriver"
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+         "--disable-component-update", "--no-first-run", "--disable-sync", "--window-size=1200,900"]
+
+
+def _missing() -> str | None:
+    if not (os.path.exists(CHROMIUM) and os.path.exists(DRIVER)):
+        return f"{CHROMIUM} or {DRIVER} is missing (apt-get install chromium chromium-driver; make test does it)"
+    try:
+        import selenium  # noqa: F401
+    except ImportError:
+        return "selenium is missing (pip install -e '.[test]'; make test does it)"
+    return None
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[object]:
+    why = _missing()
+    if why:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"the browser test must run under CI: {why}")
+        pytest.skip(why)
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    profile = tempfile.mkdtemp(prefix="wheelsim-chromium-")
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in FLAGS + [f"--user-data-dir={profile}"]:
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service(executable_path=DRIVER), options=options)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+# The robot layer's pixels: centre of everything drawn on it that is not the trail, and of
+# the heading mark (pure black). The test robot is symmetric about its centre, so the centre
+# of its silhouette is the pose's (x, y); the heading mark sits ahead of it along +x_B.
+MEASURE = """
+const c = document.getElementById('robot'), g = c.getContext('2d');
+const d = g.getImageData(0, 0, c.width, c.height).data;
+let n = 0, sx = 0, sy = 0, hn = 0, hx = 0, hy = 0;
+for (let i = 0; i < d.length; i += 4) {
+  if (d[i + 3] < 250) continue;
+  const p = i / 4, x = p % c.width, y = (p - x) / c.width;
+  const trail = Math.abs(d[i] - 0) < 40 && Math.abs(d[i + 1] - 114) < 40 && Math.abs(d[i + 2] - 178) < 40;
+  if (!trail) { n++; sx += x; sy += y; }
+  if (d[i] === 0 && d[i + 1] === 0 && d[i + 2] === 0) { hn++; hx += x; hy += y; }
+}
+return [n, sx / n + 0.5, sy / n + 0.5, hn, hx / hn + 0.5, hy / hn + 0.5];
+"""
+
+
+def test_the_page_plays_the_run_and_draws_the_csvs_pose(tmp_path, browser) -> None:
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    # a turning mecanum run: drives forward and left while turning, 61 rows
+    traj, robot = closed_form(MECANUM, [2.0, 1.0, 3.0, 4.0], T=6.0, dt=0.1)
+    csv = tmp_path / "run.csv"
+    csvfile.write_csv(traj, csv)
+    rows = csvfile.read_csv(csv, robot=robot.name)
+    page = tmp_path / "run.html"
+    info = write_html(traj, robot, page)
+    assert info.frames == 61
+    text = page.read_text()
+    assert "http://" not in text.replace("http://www.w3.org/2000/svg", "") and "https://" not in text
+
+    browser.get(page.as_uri())  # type: ignore[attr-defined]
+    assert browser.execute_script("return window.wheelsim.frames") == 61  # type: ignore[attr-defined]
+    slider = browser.find_element(By.ID, "slider")  # type: ignore[attr-defined]
+    readout = browser.find_element(By.ID, "readout")  # type: ignore[attr-defined]
+    slider.click()
+    slider.send_keys(Keys.HOME)
+    for _ in range(37):  # 37 steps to the right: row 37, t = 3.7 s
+        slider.send_keys(Keys.ARROW_RIGHT)
+    checked = []
+    for expected in (37, 60, 0):
+        state = browser.execute_script("return window.wheelsim.state()")  # type: ignore[attr-defined]
+        assert state["row"] == expected
+        k = expected
+        np.testing.assert_allclose([state["t"], state["x"], state["y"], state["psi"]],
+                                   [rows.t[k], *rows.pose[k]], rtol=0, atol=1e-12)
+        assert f"t = {rows.t[k]:.2f} s" in readout.text and f"x = {rows.pose[k, 0]:.3f} m" in readout.text
+        n, px, py, hn, hx, hy = browser.execute_script(MEASURE)  # type: ignore[attr-defined]
+        assert n > 200 and hn > 10
+        # metres per pixel, from the page's own map (checked against two known points)
+        x, y = float(rows.pose[k, 0]), float(rows.pose[k, 1])
+        x0, y0 = browser.execute_script("return window.wheelsim.toPixel(arguments[0], arguments[1])", x, y)  # type: ignore[attr-defined]
+        x1, _ = browser.execute_script("return window.wheelsim.toPixel(arguments[0], arguments[1])", x + 1.0, y)  # type: ignore[attr-defined]
+        ppm = x1 - x0
+        assert ppm > 20
+        assert abs(px - x0) < 1.5 and abs(py - y0) < 1.5, (px, py, x0, y0)  # drawn centre = the CSV's (x, y)
+        drawn_psi = np.arctan2(-(hy - py), hx - px)  # image y runs down
+        assert abs(np.angle(np.exp(1j * (drawn_psi - rows.pose[k, 2])))) < np.radians(4)
+        checked.append(k)
+        if expected == 37:
+            slider.send_keys(Keys.END)
+        elif expected == 60:
+            slider.send_keys(Keys.HOME)
+    assert checked == [37, 60, 0]
+
+    # the cursor of each panel stands at the current time
+    browser.execute_script("window.wheelsim.setFrame(30)")  # type: ignore[attr-defined]
+    columns = browser.execute_script("""
+        return [...document.querySelectorAll('canvas.cursor')].map(c => {
+          const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data, hits = [];
+          for (let x = 0; x < c.width; x++) { const i = 4 * (60 * c.width + x); if (d[i + 3] > 200) hits.push(x); }
+          return hits; });""")  # type: ignore[attr-defined]
+    assert len(columns) == 3 and all(len(c) >= 1 for c in columns)
+    left, right = 56, 520 - 8  # the panels' plot area in pixels (PL, PW - PR in the page)
+    expected_x = left + 3.0 / 6.0 * (right - left)
+    assert all(abs(np.mean(c) - expected_x) <= 1.5 for c in columns)
+
+    # play runs the clock forward at the chosen speed
+    browser.execute_script("""document.getElementById('speed').value = '10';
+                              window.wheelsim.setFrame(0); window.wheelsim.play();""")  # type: ignore[attr-defined]
+    browser.execute_script("return new Promise(r => setTimeout(r, 400))")  # type: ignore[attr-defined]
+    moved = browser.execute_script("return window.wheelsim.state().t")  # type: ignore[attr-defined]
+    assert moved > 1.0  # 0.4 s of wall clock at 10x: about 4 s of the run (or its end)
+    browser.execute_script("window.wheelsim.pause()")  # type: ignore[attr-defined]
+
+
+def test_a_long_run_is_decimated_to_a_bounded_page(tmp_path) -> None:
+    traj, robot = closed_form(MECANUM, [2.0, 1.0, 3.0, 4.0], T=400.0, dt=0.005)  # 80,001 rows, 190 laps
+    info = write_html(traj, robot, tmp_path / "long.html")
+    size = (tmp_path / "long.html").stat().st_size
+    assert info.frames == 2000 and info.states == 80_001 and info.speed == 10.0
+    # every row's pose alone, as the CSV writes it, would take about 4.5 MB
+    assert size < 1_200_000
+
+
+def test_html_refuses_other_extensions_and_undrawable_runs(tmp_path) -> None:
+    from wheelsim.errors import OptionError, OutputError
+    from wheelsim.simulation.trajectory import Trajectory
+
+    traj, robot = closed_form(MECANUM, [1.5, -1.5, 1.5, -1.5], T=1.0)
+    with pytest.raises(OptionError):
+        write_html(traj, robot, tmp_path / "x.png")
+    pose = traj.pose.copy()
+    pose[3, 1] = np.inf
+    with pytest.raises(OutputError):
+        write_html(Trajectory(traj.robot, traj.wheels, traj.t, pose, traj.twist, traj.omega), robot, tmp_path / "x.html")
+    write_html(traj, robot, tmp_path / "x.htm")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.htm"]
