@@ -2,8 +2,8 @@
 
     .venv/bin/python docs/deuteranopia.py docs/img/*.png docs/img/*.gif
 
-writes NAME.deut.png beside each input (a GIF's middle frame), for looking at by eye.
-Output goes to out/deuteranopia/ when the input is under docs/img (git keeps none of it).
+writes out/deuteranopia/NAME.EXT.deut.png for each input (a GIF: its middle frame), to look at.
+(out/ is ignored by git.)
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def main(paths: list[str]) -> None:
         if getattr(im, "n_frames", 1) > 1:
             im.seek(im.n_frames // 2)
         rgb = np.asarray(im.convert("RGB"))
-        target = out / (Path(name).stem + ".deut.png")
+        target = out / (Path(name).name + ".deut.png")  # a.gif and a.png both kept
         Image.fromarray(deuteranopia(rgb)).save(target)
         print(target)
 

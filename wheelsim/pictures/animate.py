@@ -279,7 +279,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
         progress: called as progress(done, total) after each frame.
         theta: optional per-row wheel angles (N+1, n), radians from body x; default the
             run's steering and castor angles (or, without them, steering along the twist).
-            A wheel that slides sideways is outlined in the slip colour.
+            A wheel that slips (sideways, or fighting the others) is outlined in the slip colour.
         speed: play this many times faster than real time (the clock shows simulated time);
             None = :func:`auto_speed` (real time up to 60 s, faster for longer runs).
 

@@ -264,12 +264,15 @@ def trajectory_angles(robot: Robot, fp: Footprint, traj: Trajectory, rows: np.nd
 
 
 def skidding(robot: Robot, traj: Trajectory, rows: np.ndarray | None = None) -> np.ndarray:
-    """(R, n) True where a wheel slides sideways (|side slip| > SKID rad/s), at ``rows`` (default all)."""
+    """(R, n) True where a wheel slips at ``rows`` (default all): it slides sideways
+    (|side slip| > SKID rad/s) or fights the others along its rolling direction (|slip| > SKID)."""
     take = slice(None) if rows is None else rows
     out = np.zeros((len(traj.t[take]), len(robot.wheels)), bool)
+    column = {name: i for i, name in enumerate(robot.wheel_names)}
     if traj.side_slip is not None:
-        column = {name: i for i, name in enumerate(robot.wheel_names)}
-        out[:, [column[n] for n in traj.side_wheels]] = np.abs(traj.side_slip[take]) > SKID
+        out[:, [column[n] for n in traj.side_wheels]] |= np.abs(traj.side_slip[take]) > SKID
+    if traj.slip is not None and traj.slip.shape[-1] == len(traj.wheels):
+        out[:, [column[n] for n in traj.wheels]] |= np.abs(traj.slip[take]) > SKID
     return out
 
 

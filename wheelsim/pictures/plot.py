@@ -243,7 +243,8 @@ def _place_label(ax: Axes, text: str, around: tuple[float, float, float, float],
         if inside and not any(_boxes_overlap(box, b) for b in avoid):
             best = (x, y)
             break
-    ax.text(best[0], best[1], text, ha="center", va="center", fontsize=fontsize, color=colour, zorder=7)
+    ax.text(best[0], best[1], text, ha="center", va="center", fontsize=fontsize, color=colour, zorder=7,
+            bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.85})
 
 
 def _group_equal(values: np.ndarray, tol: float = 1e-9) -> list[list[int]]:
