@@ -7,7 +7,11 @@ In one run, each as a fresh subprocess so interpreter start-up and imports count
 (b) wheelsim: ``wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5 --out TMP`` when
     ``run`` writes pictures, else a script doing the same through the Python API
     (simulate or a closed-form trajectory, CSV if available, write_png, write_gif);
-(c) a 2,000-frame GIF request (40 s at 50 fps) through the API: time and peak RSS.
+(c) a 2,000-frame GIF request (40 s at 50 fps) through the API: time and peak RSS;
+(d) drawing cost against the run's length (issue 10): the mecanum driving a circle for 1e3,
+    1e5 and 1e7 steps, simulated, then the PNG and the GIF (500 frames) drawn, each timed
+    in the same process; and ``wheelsim run --no-csv`` (PNG and GIF) when ``run`` has that
+    flag. The pictures are decimated first, so their time should barely grow with N.
 
 The target (issue 4) is (b) <= (a) / 3. Prints the best of REPEAT runs of (a) and (b).
 Run: make bench (or .venv/bin/python bench/bench_pictures.py).
@@ -103,6 +107,50 @@ API_RUN = textwrap.dedent('''
 ''')
 
 
+SCALING = textwrap.dedent('''
+    # simulate N steps, then time write_png and write_gif on the result (one process)
+    import resource, sys, time
+    import wheelsim
+    from wheelsim.simulation.simulator import simulate
+    from wheelsim.pictures.plot import write_png
+    from wheelsim.pictures.animate import write_gif
+    out, n = sys.argv[1], int(float(sys.argv[2]))
+    robot = wheelsim.load_robot("robots/mecanum.yaml")
+    t0 = time.perf_counter()
+    traj = simulate(robot, twist=[0.5, 0.0, 0.3], duration=n * 0.01, dt=0.01)
+    t1 = time.perf_counter()
+    write_png(traj, robot, out + "/s.png")
+    t2 = time.perf_counter()
+    info = write_gif(traj, robot, out + "/s.gif")
+    t3 = time.perf_counter()
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024
+    print(f"{t1 - t0:.3f} {t2 - t1:.3f} {t3 - t2:.3f} {rss} {info.frames}")
+''')
+
+
+def scaling(tmp: Path) -> None:
+    """(d): drawing time at 1e3, 1e5, 1e7 steps."""
+    script = tmp / "scaling.py"
+    script.write_text(SCALING)
+    help_text = subprocess.run([str(WHEELSIM), "run", "--help"], cwd=ROOT, capture_output=True, text=True).stdout
+    cli = "--no-csv" in help_text
+    print("(d) drawing cost against run length (mecanum, twist 0.5,0,0.3, dt 0.01; GIF 500 frames)")
+    print(f"  {'steps':>10s} {'simulate':>9s} {'PNG':>7s} {'GIF':>7s} {'peak RSS':>9s}" + ("  run --no-csv" if cli else ""))
+    for n in (1e3, 1e5, 1e7):
+        proc = subprocess.run([sys.executable, str(script), str(tmp), str(n)], cwd=ROOT, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise SystemExit(proc.stderr)
+        sim, png, gif, rss, _frames = proc.stdout.split()
+        line = f"  {n:10.0e} {float(sim):8.2f}s {float(png):6.2f}s {float(gif):6.2f}s {int(rss):6d} MiB"
+        if cli:
+            wall, peak = timed([str(WHEELSIM), "run", "robots/mecanum.yaml", "--twist", "0.5,0,0.3", "--dt", "0.01",
+                                "--duration", f"{n * 0.01:g}", "--no-csv", "--out", str(tmp)])
+            line += f"  {wall:6.2f}s {peak:6d} MiB"
+        print(line)
+    if not cli:
+        print("  (wheelsim run has no --no-csv yet: the CLI column is left out)")
+
+
 def timed(command: list[str]) -> tuple[float, int]:
     """Wall-clock seconds and peak RSS (MiB) of one subprocess (its own rusage, via wait4)."""
     start = time.perf_counter()
@@ -154,6 +202,7 @@ def main() -> None:
               f"  ({long_size / 1e6:.1f} MB file)")
         verdict = "meets" if o <= b / 3 else "MISSES"
         print(f"  (b)/(a) = {o / b:.2f}: {verdict} the target of <= 0.33")
+        scaling(Path(tmp))
 
 
 if __name__ == "__main__":
