@@ -558,3 +558,9 @@ def test_run_writes_the_html_page_and_plays_fast_gifs(tmp_path) -> None:
     assert delays == [120_000]
     bad = _cli("run", "robots/mecanum.yaml", "--omega", "1,1,1,1", "--out", str(tmp_path / "c"), "--html", "x.png")
     assert bad.returncode == 1 and "--html" in bad.stderr and not (tmp_path / "c").exists()
+
+
+def test_a_png_of_a_long_run_draws(tmp_path) -> None:
+    traj, robot = closed_form(MECANUM, [1.0, 2.0, 2.0, 1.0], T=30.0, dt=0.01)  # 3001 rows: extent samples them
+    write_png(traj, robot, tmp_path / "long.png", size=(640, 320))
+    assert Image.open(tmp_path / "long.png").size == (640, 320)

@@ -193,11 +193,11 @@ def plan_frames(t: np.ndarray, fps: float | None = None, max_frames: int = DEFAU
     reason = min(limits, key=lambda k: (limits[k], k != "every row"))
     frames = max(1, min(limits.values()))
     if -(-total // frames) > MAX_DELAY_CS:
-        raise OptionError(f"a GIF frame can last at most {MAX_DELAY_CS / 100:g} s, and {frames} frame"
-                          f"{'s' if frames > 1 else ''} of this {T:g} s run at speed {speed:g} would last "
-                          f"{total / frames / 100:g} s each", source="--speed",
-                          hint=f"play it faster (--speed {auto_speed(T) if auto_speed(T) > speed else speed * 10:g}) "
-                               "or give more frames (--max-frames)")
+        raise OptionError(f"a GIF frame lasts at most {MAX_DELAY_CS / 100:g} s, and at speed {speed:g} each of the "
+                          f"{frames} frame{'s' if frames > 1 else ''} of this {T:g} s run would last "
+                          f"{total / frames / 100:g} s", source="--speed",
+                          hint=f"give --speed {auto_speed(T) if auto_speed(T) > speed else speed * 10:g}, "
+                               "or more frames with --max-frames")
     rows = np.round(np.linspace(0, states - 1, frames)).astype(int) if frames > 1 else np.zeros(1, int)
     bounds = np.round(np.arange(frames + 1) * (total / frames)).astype(int)
     return FramePlan(rows=rows, delays=np.diff(bounds), reason=None if frames == states else reason)

@@ -331,6 +331,8 @@ def extent(fp: Footprint, poses: np.ndarray, theta: np.ndarray | None = None) ->
     poses = np.asarray(poses, float).reshape(-1, 3)
     rows = extent_rows(poses)
     per_pose = theta is not None and np.ndim(theta) == 2
+    if per_pose and len(np.asarray(theta)) != len(poses):
+        raise ValueError(f"extent: {len(np.asarray(theta))} rows of wheel angles for {len(poses)} poses")
     angles = None if theta is None else (np.asarray(theta)[rows] if per_pose else theta)
     world = to_world(outline_points(fp, angles), poses[rows], per_pose=per_pose)  # (R, P, 2)
     x, y = poses[:, 0], poses[:, 1]

@@ -257,11 +257,11 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     g.strokeStyle = K.grid; g.lineWidth = 1; g.fillStyle = K.muted; g.font = "11px sans-serif";
     for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) {
       const [px] = toPixel(x, 0); g.beginPath(); g.moveTo(px, 0); g.lineTo(px, H); g.stroke();
-      g.fillText(+x.toPrecision(6) + "", px + 2, H - 4);
+      if (px > 30) g.fillText(+x.toPrecision(6) + "", px + 2, H - 4);
     }
     for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) {
       const [, py] = toPixel(0, y); g.beginPath(); g.moveTo(0, py); g.lineTo(W, py); g.stroke();
-      g.fillText(+y.toPrecision(6) + "", 2, py - 2);
+      if (py < H - 18) g.fillText(+y.toPrecision(6) + "", 2, py - 2);  // clear of the x labels
     }
     if (D.reference) polyline(g, D.reference, D.reference.length, K.muted, 1.5, [6, 4]);
     polyline(g, D.path, D.path.length, K.motion, 1.2, [5, 4], 0.45);
@@ -289,7 +289,9 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     if (fill) { g.fillStyle = fill; g.fill(); }
     if (stroke) { g.strokeStyle = stroke; g.lineWidth = width || 1; g.stroke(); }
   }
-  let trailDrawn = -1;
+  // tyres shorter than 7 pixels are drawn that long, and the title says so
+  const grow = R.half.length ? Math.max(1, 7 / (2 * Math.min(...R.half.map(h => h[0])) * s)) : 1;
+  if (grow > 1) document.getElementById("title").textContent += " (wheels drawn " + grow.toPrecision(3) + "x larger to be seen)";
   function drawRobot(k) {
     const g = layer.getContext("2d");
     g.clearRect(0, 0, W, H);
@@ -298,8 +300,6 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     const trail = D.path.slice(0, F.trail[k]).concat([[pose[0], pose[1]]]);
     polyline(g, trail, trail.length, K.motion, 2);
     poly(g, R.body.map(p => place(p, pose)), K.body, K.edge, 1);
-    // tyres smaller than 7 pixels are drawn that large (the note under the title says so)
-    const grow = Math.max(1, 7 / (2 * Math.min(...R.half.map(h => h[0])) * s));
     for (let i = 0; i < R.names.length; i++) {
       const a = F.angle[k][i], h = [R.half[i][0] * grow, R.half[i][1] * grow];
       const corners = [[h[0], h[1]], [-h[0], h[1]], [-h[0], -h[1]], [h[0], -h[1]]];
@@ -348,7 +348,9 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
       g.fillText(+v.toPrecision(4) + "", 4, Y(v) + 3);
     }
     const ts = niceStep(t1 - t0, 6);
-    for (let t = Math.ceil(t0 / ts) * ts; t <= t1; t += ts) g.fillText(+t.toPrecision(6) + "", X(t) - 6, PH - 6);
+    g.textAlign = "center";
+    for (let t = Math.ceil(t0 / ts) * ts; t <= t1; t += ts) g.fillText(+t.toPrecision(6) + "", Math.min(X(t), PW - 16), PH - 6);
+    g.textAlign = "start";
     // equal series are one line labelled with every name
     const groups = [];
     p.series.forEach(sr => {

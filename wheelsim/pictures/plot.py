@@ -174,7 +174,9 @@ def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np
         fill, edge, alpha = C.GHOST, C.GHOST, 0.35
         tyres = [C.mpl(C.GHOST)] * fp.n
     dashed = "--" if style == "start" else "-"
-    ax.add_collection(PolyCollection([body], facecolors=[C.mpl(fill)], edgecolors=[C.mpl(edge)], linewidths=0.9 * lw,
+    # the start is an outline only: the path and the end footprint stay visible through it
+    ax.add_collection(PolyCollection([body], facecolors=["none" if style == "start" else C.mpl(fill)],
+                                     edgecolors=[C.mpl(edge)], linewidths=0.9 * lw,
                                      linestyles=dashed, alpha=alpha, zorder=zorder))
     # tyres that touch (the seed's mecanum) stay apart by a thin paper-white edge
     edges = [C.mpl(C.SLIP) if skid is not None and skid[i] else C.mpl(C.PAPER if style == "end" else C.GHOST)
@@ -327,7 +329,7 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     path_box = (left, bottom, split - left - 1.0 * em, h_px - top - bottom)
     ax = fig.add_axes((path_box[0] / w_px, path_box[1] / h_px, path_box[2] / w_px, path_box[3] / h_px))
     aspect = path_box[2] / path_box[3]
-    limits = draw.equal_limits(draw.extent(fp, traj.pose, ext_angles), aspect, minimum=4 * fp.size / 3)
+    limits = draw.equal_limits(draw.extent(fp, traj.pose[ext_rows], ext_angles), aspect, minimum=4 * fp.size / 3)
     mpp = (limits[1] - limits[0]) / path_box[2]  # metres per pixel
     small = draw.wheel_pixels(fp, mpp)
     factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
