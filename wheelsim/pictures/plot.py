@@ -300,10 +300,11 @@ def steering_columns(robot: Robot, fp: draw.Footprint) -> list[int]:
 
 
 def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 640),
-               theta: np.ndarray | None = None) -> Any:
+               theta: np.ndarray | None = None, path: np.ndarray | None = None) -> Any:
     """The PNG's matplotlib Figure (for callers that want to add to it before saving).
 
     ``theta`` optionally gives per-state wheel angles (N+1, n) in radians (steering).
+    ``path`` optionally gives a path (P, 2) in m to draw under the trail (``wheelsim follow``).
     """
     w_px, h_px = size
     k = font_scale(size, (1280, 640))
@@ -329,13 +330,22 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     path_box = (left, bottom, split - left - 1.0 * em, h_px - top - bottom)
     ax = fig.add_axes((path_box[0] / w_px, path_box[1] / h_px, path_box[2] / w_px, path_box[3] / h_px))
     aspect = path_box[2] / path_box[3]
-    limits = draw.equal_limits(draw.extent(fp, traj.pose[ext_rows], ext_angles), aspect, minimum=4 * fp.size / 3)
+    box = draw.extent(fp, traj.pose[ext_rows], ext_angles)
+    if path is not None and len(path):  # the asked path stays in view even where the robot did not get
+        box = (min(box[0], float(np.min(path[:, 0]))), max(box[1], float(np.max(path[:, 0]))),
+               min(box[2], float(np.min(path[:, 1]))), max(box[3], float(np.max(path[:, 1]))))
+    limits = draw.equal_limits(box, aspect, minimum=4 * fp.size / 3)
     mpp = (limits[1] - limits[0]) / path_box[2]  # metres per pixel
     small = draw.wheel_pixels(fp, mpp)
     factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
     fp_draw = draw.enlarged(fp, factor)
     rows = path_rows(traj, limits, (path_box[2], path_box[3]))
     path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw)
+    if path is not None and len(path):  # the asked path: wide, pale, under everything
+        asked = np.asarray(path, float)[:, :2]
+        keep = decimate.path_rows(asked * (path_box[2] / (limits[1] - limits[0])), PATH_TOL_PX)
+        ax.plot(asked[keep, 0], asked[keep, 1], color=C.mpl(C.GHOST), linewidth=3.0 * lw, zorder=0.5,
+                solid_capstyle="round")
     title = "path: footprint to scale at start (dashed), ghosts, end"
     if factor > 1.0:
         title = f"path: wheels drawn {factor:.3g}x larger to be seen"
@@ -437,7 +447,8 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
 
 
 def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
-              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None) -> None:
+              size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None,
+              follow_path: np.ndarray | None = None) -> None:
     """Write the PNG of a run to ``path`` atomically (temporary file beside it, then rename).
 
     Args:
@@ -447,6 +458,7 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
             writable (else OutputError). Another extension is an OptionError.
         size: (width, height) in pixels; fonts and lines scale with it.
         theta: optional per-state wheel angles (N+1, n), radians, for steered wheels.
+        follow_path: optional path (P, 2), m, drawn under the trail (``wheelsim follow``).
 
     Raises:
         OutputError: the run cannot be drawn (non-finite poses, or beyond 1e12 m).
@@ -454,7 +466,7 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
     size = check_size(size, "--png-size")
     check_extension(path, ".png", "path")
     check_drawable(traj, path)
-    fig = figure_png(traj, robot, size, theta)
+    fig = figure_png(traj, robot, size, theta, follow_path)
     with atomic_file(os.fspath(path), "wb") as f:
         # No Software/date chunks: the same run gives the same bytes.
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
