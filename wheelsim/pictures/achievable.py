@@ -2,6 +2,7 @@
 
 Drawn by ``wheelsim info ROBOT --png FILE`` for a robot with max_speed limits, next to the
 layout picture (FILE's name with ``-limits``). matplotlib is imported inside the function.
+Colours as :mod:`colours`: the achievable set in blue (motion), marks in black ink.
 The u-r panel shows r with its length scaled by the robot's characteristic length L, so
 1 rad/s is drawn as long as L m/s: a layout that turns weakly (the seed's mecanum) reads
 as a tall, thin set next to one that turns well, instead of every rhombus filling its box.
@@ -17,6 +18,7 @@ import numpy as np
 from ..kinematics.limits import Extent, TwistSet, slice_polygon
 from ..model.robot import Robot
 from ..output.atomic import atomic_file
+from . import colours as C
 from .plot import DPI, PATH, new_figure, rgb
 
 
@@ -65,13 +67,13 @@ def write_limits_png(robot: Robot, ts: TwistSet, ext: Extent, path: str | os.Pat
                     pts.append(p)
         if pts:
             q = np.array(pts)
-            ax.plot(q[:, 0], q[:, 1], "o", color="tab:red", markersize=5, zorder=3, label="each motion alone")
+            ax.plot(q[:, 0], q[:, 1], "o", color=rgb(C.INK), markersize=5, zorder=3, label="each motion alone")
             ax.legend(fontsize=8, loc="best", framealpha=0.85)
         if i == 0 and ext.fastest is not None and ext.fastest_speed > 0:
             ax.annotate("", xy=ext.fastest, xytext=(0, 0), zorder=4,
-                        arrowprops={"arrowstyle": "-|>", "color": "tab:orange", "linewidth": 1.6})
+                        arrowprops={"arrowstyle": "-|>", "color": rgb(C.INK), "linewidth": 1.6})
             ax.annotate(f"fastest {ext.fastest_speed:.3g} m/s", ext.fastest, xytext=(4, 4),
-                        textcoords="offset points", fontsize=8, color="tab:orange")
+                        textcoords="offset points", fontsize=8, color=rgb(C.INK))
         reach = reach if reach > 0 else 1.0
         ax.set_xlim(-1.2 * reach if i == 0 else -1.2 * max(abs(ext.pure["u"][0]), ext.pure["u"][1], 1e-9),
                     1.2 * reach if i == 0 else 1.2 * max(abs(ext.pure["u"][0]), ext.pure["u"][1], 1e-9))
