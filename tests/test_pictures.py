@@ -564,3 +564,85 @@ def test_a_png_of_a_long_run_draws(tmp_path) -> None:
     traj, robot = closed_form(MECANUM, [1.0, 2.0, 2.0, 1.0], T=30.0, dt=0.01)  # 3001 rows: extent samples them
     write_png(traj, robot, tmp_path / "long.png", size=(640, 320))
     assert Image.open(tmp_path / "long.png").size == (640, 320)
+
+
+# -- nothing hides anything (issue 14) -----------------------------------------------------
+
+def _right_panels(fig) -> list:  # type: ignore[no-untyped-def]
+    return sorted([a for a in fig.axes if a.get_ylabel() and "[m]" not in a.get_ylabel()],
+                  key=lambda a: -a.get_position().y0)
+
+
+def test_equal_wheel_lines_are_one_line_naming_every_wheel_and_r_has_its_own_panel() -> None:
+    from wheelsim.pictures.plot import figure_png
+
+    traj, robot = closed_form(MECANUM, STRAFE, T=2.0)
+    fig = figure_png(traj, robot, (800, 400))
+    omega, uv, r = _right_panels(fig)
+    labels = [t.get_text() for t in omega.get_legend().get_texts()]
+    assert labels == ["0 front_left\n= 2 rear_right", "1 rear_left\n= 3 front_right"]
+    assert len(omega.get_lines()) == 2  # 4 wheels, two speeds: two lines, none hidden under another
+    assert [t.get_text() for t in uv.get_legend().get_texts()] == ["u forward", "v left"]
+    assert r.get_ylabel().startswith("r ") and [ln.get_label() for ln in r.get_lines()] == ["r yaw"]
+    assert r.get_ylim() != uv.get_ylim()
+
+
+def test_steered_robots_get_a_steering_panel_and_linear_inputs_are_lines() -> None:
+    from dataclasses import replace
+
+    from wheelsim.pictures.plot import figure_png
+    from wheelsim.simulation.simulator import simulate
+
+    car = parse_robot(open("robots/car.yaml").read())
+    traj = simulate(car, twist=[1.0, 0.0, 0.5], duration=2.0, dt=0.1)
+    panels = _right_panels(figure_png(traj, car, (800, 400)))
+    assert [p.get_ylabel() for p in panels] == ["omega [rad/s]", "u, v [m/s]", "r [rad/s]", "steering [deg]"]
+    steer = panels[-1]
+    drawn = sorted(float(np.mean(ln.get_ydata())) for ln in steer.get_lines())
+    expected = sorted(np.degrees(traj.steer[-1]).tolist())
+    np.testing.assert_allclose(drawn, expected, rtol=1e-6)
+    assert all(ln.get_drawstyle() == "steps-post" for ln in panels[0].get_lines())
+    linear = replace(traj, interp="linear")
+    assert all(ln.get_drawstyle() == "default" for ln in _right_panels(figure_png(linear, car, (800, 400)))[0].get_lines())
+    strafe, robot = closed_form(MECANUM, STRAFE, T=1.0)
+    assert len(_right_panels(figure_png(strafe, robot, (800, 400)))) == 3  # no steering panel without steering
+
+
+def test_fonts_follow_the_picture_size() -> None:
+    from wheelsim.pictures.plot import figure_png
+
+    traj, robot = closed_form(MECANUM, STRAFE, T=1.0)
+    small, big = figure_png(traj, robot, (640, 320)), figure_png(traj, robot, (1920, 1080))
+    size = lambda fig: fig.axes[0].xaxis.label.get_fontsize()  # noqa: E731
+    # 1920x1080 is 1.5 times the default 1280x640 (the lesser ratio); 640x320 would be 0.5, floored at 0.55
+    assert size(big) == pytest.approx(9.0 * 1.5) and size(small) == pytest.approx(9.0 * 0.55)
+    assert big.axes[-1].xaxis.label.get_fontsize() == pytest.approx(9.0 * 1.5)
+
+
+def test_start_and_end_labels_do_not_cover_each_others_footprint() -> None:
+    from wheelsim.pictures.plot import figure_png
+
+    traj, robot = closed_form(MECANUM, [1.0, 1.0, 1.0, 1.0], T=1.0)  # drives 0.3 m: the end overlaps the start
+    fig = figure_png(traj, robot, (800, 400))
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    texts = {t.get_text(): t.get_window_extent() for t in ax.texts}
+    assert set(texts) >= {"start", "end"}
+    fp = draw.footprint(robot)
+    for pose in (traj.pose[0], traj.pose[-1]):  # no turning: each footprint is its bounding box
+        corners = ax.transData.transform(draw.to_world(draw.outline_points(fp), pose))
+        (x0, y0), (x1, y1) = corners.min(axis=0), corners.max(axis=0)
+        for box in texts.values():
+            assert box.x1 <= x0 or box.x0 >= x1 or box.y1 <= y0 or box.y0 >= y1, (box, (x0, y0, x1, y1))
+    assert not texts["start"].overlaps(texts["end"])
+
+
+def test_a_batch_run_is_refused_with_the_way_to_draw_a_member(tmp_path) -> None:
+    import wheelsim
+
+    robot = parse_robot(MECANUM)
+    batch = wheelsim.RobotBatch.of(robot, 2)
+    traj = wheelsim.simulate(batch, omega=STRAFE, duration=1.0, dt=0.1)
+    with pytest.raises(OutputError, match="member"):
+        write_png(traj, robot, tmp_path / "b.png", size=(320, 200))
+    write_png(traj.member(1), robot, tmp_path / "b.png", size=(320, 200))
