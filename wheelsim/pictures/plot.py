@@ -92,7 +92,7 @@ def check_drawable(traj: Trajectory, path: str | os.PathLike[str] | None = None)
     pose = traj.pose
     if pose.ndim != 2:
         raise OutputError(f"a picture draws one robot's run, and this is the run of a batch of {pose.shape[0]}",
-                          source=os.fspath(path), hint="draw one member: traj.member(i)")
+                          hint="draw one member: traj.member(i)")
     if pose.size == 0:
         raise OutputError("the run has no poses to draw")
     # chunked, so a long run's check costs no copy of the whole pose array
