@@ -557,7 +557,8 @@ def test_run_writes_the_html_page_and_plays_fast_gifs(tmp_path) -> None:
     _, delays = frames_of((tmp_path / "b" / "mecanum.gif").read_bytes())
     assert delays == [120_000]
     bad = _cli("run", "robots/mecanum.yaml", "--omega", "1,1,1,1", "--out", str(tmp_path / "c"), "--html", "x.png")
-    assert bad.returncode == 1 and "--html" in bad.stderr and not (tmp_path / "c").exists()
+    assert bad.returncode == 1 and "--html" in bad.stderr
+    assert not (tmp_path / "c").exists() or not list((tmp_path / "c").iterdir())  # nothing written
 
 
 def test_a_png_of_a_long_run_draws(tmp_path) -> None:

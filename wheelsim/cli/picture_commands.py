@@ -99,12 +99,13 @@ def plot_command(
     """
     from ..pictures.plot import check_extension, check_size, write_png
 
-    path = check_extension(png or default_path(csv, ".png"), ".png", "--png")
-    if html is not None and not html.lower().endswith(".htm"):
-        check_extension(html, ".html", "--html")
+    path = png or default_path(csv, ".png")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
     outs = OutputSet({"png": path} | ({"html": html} if html is not None else {}), {"CSV": csv, "robot file": robot})
+    check_extension(path, ".png", "--png")  # after the OutputSet: overwriting an input is said first
+    if html is not None and not html.lower().endswith(".htm"):
+        check_extension(html, ".html", "--html")
     traj, bot = _load(csv, robot)
     with outs:
         with progress.phase("PNG"):
@@ -145,11 +146,12 @@ def animate_command(
     from ..pictures.animate import check_frame_options, write_gif
     from ..pictures.plot import check_extension, check_size
 
-    path = check_extension(gif or default_path(csv, ".gif"), ".gif", "--gif")
+    path = gif or default_path(csv, ".gif")
     dims = parse_size(size, "--size")
     check_size(dims, "--size")
     check_frame_options(fps, max_frames, speed)
     outs = OutputSet({"gif": path}, {"CSV": csv, "robot file": robot})
+    check_extension(path, ".gif", "--gif")  # after the OutputSet: overwriting an input is said first
     traj, bot = _load(csv, robot)
     fps_warning(fps, traj)
     with outs:

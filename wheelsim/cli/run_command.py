@@ -125,6 +125,7 @@ def run(
     outputs = plan_outputs(rob, out, None if no_csv else csv or "", None if no_png else png or "",
                            None if no_gif else gif or "", fps, max_frames, every=every, speed=speed, html=html)
     outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "schedule": schedule})
+    check_picture_paths(outputs)
     with progress.phase("simulating"):
         traj = simulate(rob, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration, dt=dt,
                         initial=pose0, integrator=integrator, interp=interp, steer=steer_v)
@@ -201,12 +202,6 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         from ..pictures.animate import check_frame_options  # no matplotlib: the module draws lazily
 
         check_frame_options(fps, max_frames, speed)
-    from ..pictures.plot import check_extension  # no matplotlib either
-
-    for item, flag in ((o, f"--{o.key}") for o in outputs if o.key in ("png", "gif")):
-        check_extension(item.path, f".{item.key}", flag)
-    if html is not None and not html.lower().endswith(".htm"):
-        check_extension(html, ".html", "--html")
     return outputs
 
 
@@ -238,6 +233,18 @@ def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
     rpm = top * 30 / math.pi
     return [f"{source}: wheel {traj.wheels[i]!r} turns at {top:.4g} rad/s ({rpm:.4g} rpm): wheel speeds are rad/s; "
             f"if you meant {top:.4g} rpm, that is {top * math.pi / 30:.4g} rad/s"]
+
+
+def check_picture_paths(outputs: list[Output]) -> None:
+    """Refuse a picture path whose extension names another format (--png out.jpg), before any work.
+
+    Checked after the OutputSet, so a path that would overwrite an input says that first.
+    """
+    from ..pictures.plot import check_extension  # no matplotlib: the module draws lazily
+
+    for item in outputs:
+        if item.key in ("png", "gif") or (item.key == "html" and not item.path.lower().endswith(".htm")):
+            check_extension(item.path, f".{item.key}", f"--{item.key}")
 
 
 def summary_dict(traj: Trajectory, files: dict[str, str | None]) -> dict[str, object]:
