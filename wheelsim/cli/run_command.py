@@ -161,7 +161,7 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
 
     ``csv`` / ``png`` / ``gif``: None to skip, "" for the default path under ``out``; ``html``:
     None to skip, else its path. The paths themselves are checked by the :class:`OutputSet`
-    the run writes them through; a picture path's extension is checked here.
+    the run writes them through, a picture path's extension by :func:`check_picture_paths`.
     """
     def path(given: str | None, ext: str) -> str:
         return given if given else os.path.join(out, f"{rob.name}.{ext}")
