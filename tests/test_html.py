@@ -3,8 +3,8 @@
 The page is loaded from a file (no server, no network), the slider is moved with the
 keyboard as a person would, and the robot drawn on the page's robot layer is measured in
 pixels: its centre and its heading mark must be where the run's CSV says the pose is.
-``make test`` installs Chromium and its driver (apt) and Selenium (the test extras); under
-CI (CI=true) a missing browser fails this test instead of skipping it.
+``make test`` installs Chromium and its driver (apt) and Selenium (the test extras); a
+missing browser fails this test (under CI and everywhere else), it never skips.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from wheelsim.output import csvfile
-from wheelsim.pictures.html import write_html
 
 from tests.test_pictures import MECANUM, closed_form
+from wheelsim.output import csvfile
+from wheelsim.pictures.html import write_html
 
 CHROMIUM = "/usr/bin/chromium"
 DRIVER = "/usr/bin/chromedriver"
@@ -40,10 +40,8 @@ def _missing() -> str | None:
 @pytest.fixture(scope="module")
 def browser() -> Iterator[object]:
     why = _missing()
-    if why:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"the browser test must run under CI: {why}")
-        pytest.skip(why)
+    if why:  # never a skip: make test installs both, and CI (CI=true) must run this
+        pytest.fail(f"the browser test cannot run: {why}")
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
