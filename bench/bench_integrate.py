@@ -84,6 +84,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max", type=float, default=1e7, help="largest N (default 1e7)")
     parser.add_argument("--loop-max", type=float, default=1e6, help="largest N for the Python loop (default 1e6)")
+    parser.add_argument("--batch", type=int, default=10_000, help="batch size B for the batch comparison")
+    parser.add_argument("--batch-steps", type=int, default=1_000, help="steps N of the batch comparison")
     args = parser.parse_args()
     robot = load_robot(ROBOT)
     kin = Kinematics.of(robot)
@@ -130,6 +132,26 @@ def main() -> None:
         del omega, twists, runs  # free this size before allocating the next
     print("# B/step: tracemalloc peak of simulate(exact) / N; the Trajectory alone is "
           "t 8 + pose 24 + twist 24 + omega 32 + slip 32 = 120 B/step")
+    batch_vs_single(robot, rng, args.batch, args.batch_steps)
+
+
+def batch_vs_single(robot, rng: np.random.Generator, size: int, steps: int) -> None:
+    """Robot-steps per second of a batch (B perturbed mecanums, (N, 4) wheel speeds shared)
+    against the steps per second of one run of B * N steps, measured back to back."""
+    from wheelsim import RobotBatch
+
+    base = robot.arrays()
+    batch = RobotBatch.of(robot, size, a=base.a * (1 + 0.005 * rng.standard_normal((size, 4))))
+    omega = rng.uniform(-3.0, 3.0, size=(steps, 4))
+    long = rng.uniform(-3.0, 3.0, size=(size * steps, 4))
+    simulate(batch, omega=omega[:10], dt=DT)
+    best_b = best_s = math.inf
+    for _ in range(3):
+        best_b = min(best_b, best_time(lambda: simulate(batch, omega=omega, dt=DT), 1))
+        best_s = min(best_s, best_time(lambda: simulate(robot, omega=long, dt=DT), 1))
+    rb, rs = size * steps / best_b, size * steps / best_s
+    print(f"# batch B = {size:.0e} x N = {steps:.0e}: {rb / 1e6:.2f} M robot-steps/s; one run of {size * steps:.0e} steps: "
+          f"{rs / 1e6:.2f} M steps/s; single / batch = {rs / rb:.2f} (target <= 1.5)")
 
 
 if __name__ == "__main__":

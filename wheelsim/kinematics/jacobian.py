@@ -215,16 +215,41 @@ def _rref(B: np.ndarray) -> np.ndarray:
     return B
 
 
+ROWS_PER_BLOCK = 1 << 15
+"""Rows multiplied at a time: BLAS on a few thousand short rows is 20x faster here than one
+product over a million (which numpy hands to a slow path for these skinny shapes)."""
+
+
+def _rows_times(x: np.ndarray, At: np.ndarray) -> np.ndarray:
+    """x (m, c) @ At (c, r), block by block into one (m, r) result."""
+    out = np.empty((len(x), At.shape[1]))
+    for k0 in range(0, len(x), ROWS_PER_BLOCK):
+        np.matmul(x[k0:k0 + ROWS_PER_BLOCK], At, out=out[k0:k0 + ROWS_PER_BLOCK])
+    return out
+
+
 def apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Rows x (..., c) through a matrix A (r, c), or through a stack A (B, r, c) with x (B, ..., c)."""
+    """Rows x (..., c) through a matrix A (r, c), or through a stack A (B, r, c) with x (B, ..., c).
+
+    Returns (..., r), resp. (B, ..., r). Rows shared by every member (x broadcast along B,
+    as ``np.broadcast_to`` makes them) go through one product with all B matrices at once.
+    """
+    x = np.asarray(x, dtype=float)
+    r, c = A.shape[-2], A.shape[-1]
+    if c == 0 or x.size == 0:  # no wheels to read (or no rows): the products are zeros
+        return np.zeros(x.shape[:-1] + (r,))
     if A.ndim == 2:
-        return x @ A.T
-    lead = x.ndim - 2  # axes between the batch axis and the vector
-    if lead < 0:
-        raise KinematicsError(f"a batch of {A.shape[0]} needs values of shape ({A.shape[0]}, ..., {A.shape[-1]}), "
-                              f"got {x.shape}")
-    axes = "xyzw"[:lead]
-    return np.einsum(f"bij,b{axes}j->b{axes}i", A, x)
+        return _rows_times(x.reshape(-1, c), np.ascontiguousarray(A.T)).reshape(x.shape[:-1] + (r,))
+    size = A.shape[0]
+    if x.ndim < 2 or x.shape[0] != size:
+        raise KinematicsError(f"a batch of {size} needs values of shape ({size}, ..., {c}), got {x.shape}")
+    if x.strides[0] == 0:  # the same rows for every member: one (m, c) @ (c, B r) product
+        rows = x[0].reshape(-1, c)
+        y = _rows_times(rows, np.ascontiguousarray(A.reshape(size * r, c).T))       # (m, B r)
+        out = np.ascontiguousarray(y.reshape(len(rows), size, r).transpose(1, 0, 2))
+        return out.reshape((size,) + x.shape[1:-1] + (r,))
+    flat = x.reshape(size, -1, c)
+    return np.matmul(flat, np.swapaxes(A, -1, -2)).reshape(x.shape[:-1] + (r,))
 
 
 def describe(vector: np.ndarray, names: tuple[str, ...] = AXES) -> str:

@@ -31,12 +31,15 @@ def _numbers(value: object, name: str, what: str) -> np.ndarray:
     if isinstance(value, np.ndarray) and np.iscomplexobj(value):
         raise OptionError(f"expected real numbers ({what}), got complex values", source=name)
     try:
-        a = np.array(value, dtype=float)
+        a = np.asarray(value, dtype=float)  # no copy of a float array: per-step inputs can be large
     except (TypeError, ValueError):
         raise OptionError(f"expected {what}, got {value!r:.60}", source=name) from None
     if a.ndim == 0:
         raise OptionError(f"expected {what}, got one number {float(a):g}", source=name)
-    if not np.all(np.isfinite(a)):
+    # one sum is far cheaper than an elementwise mask; only a non-finite sum needs the full check
+    with np.errstate(over="ignore", invalid="ignore"):  # a sum of huge finite values may overflow
+        total = a.sum()
+    if not np.isfinite(total) and not np.all(np.isfinite(a)):
         raise OptionError("values must be finite", source=name)
     if a.ndim >= 2 and a.shape[-2] > MAX_STEPS:
         raise OptionError(f"{a.shape[-2]:,} steps; at most {MAX_STEPS:,} are allowed", source=name)

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..errors import KinematicsError, OptionError, ScheduleError
 from ..kinematics.drive import Drive
-from ..kinematics.jacobian import Kinematics
+from ..kinematics.jacobian import ROWS_PER_BLOCK, Kinematics
 from ..kinematics.steering import kinematics_at, steered_kinematics
 from .inputs import Input, Twists, WheelSpeeds
 from .schedule_files import Schedule, SegmentSchedule, TableSchedule, cell_text
@@ -90,11 +90,17 @@ def make_plan(inputs: Input, kin: Kinematics, dt: float, steps: int | None, psi0
         if drive is not None:
             angles = np.broadcast_to(drive.rest if steer is None else steer, (len(w), len(drive.steered)))
             return Plan(w, drive.twist_of(w, angles), len(w), "hold", angles), kin
-        # the hot path: twists straight into an (N+1, 3) buffer the Trajectory keeps (see extend)
-        twist = np.empty((len(w) + 1, 3))
-        np.matmul(w, kin.W.T, out=twist[:-1])
-        twist[-1] = twist[-2]
-        return Plan(w, twist[:-1], len(w), "hold"), kin
+        # the hot path: speeds copied and twists made block by block, straight into the (N+1)-row
+        # buffers the Trajectory keeps (see extend), each block read once while in cache
+        rows = len(w)
+        omega, twist = np.empty((rows + 1, n)), np.empty((rows + 1, 3))
+        Wt = np.ascontiguousarray(kin.W.T)
+        for k0 in range(0, rows, ROWS_PER_BLOCK):
+            k1 = min(k0 + ROWS_PER_BLOCK, rows)
+            omega[k0:k1] = w[k0:k1]
+            np.matmul(omega[k0:k1], Wt, out=twist[k0:k1])
+        omega[-1], twist[-1] = omega[-2], twist[-2]
+        return Plan(omega[:-1], twist[:-1], rows, "hold"), kin
     z = inputs.twist
     if z.ndim == 3:
         raise OptionError(f"twists of shape {z.shape} are per batch member; simulate a RobotBatch with them",

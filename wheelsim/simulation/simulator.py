@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import OptionError, WheelsimError
 from ..kinematics.castor import castor_swivel
 from ..kinematics.drive import Drive
-from ..kinematics.jacobian import Kinematics, analyze, apply
+from ..kinematics.jacobian import ROWS_PER_BLOCK, Kinematics, analyze, apply
 from ..model.batch import RobotBatch
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
@@ -230,11 +230,16 @@ def _fights(kin: Kinematics) -> bool:
 def _trajectory(name: str, kin: Kinematics, t: np.ndarray, pose: np.ndarray, twist: np.ndarray,
                 omega: np.ndarray, method: str, mode: str) -> Trajectory:
     slip = None
-    if _fights(kin):
-        # slip = omega - M zeta, written into one buffer (no (N+1, n) temporary)
-        slip = np.empty(np.broadcast_shapes(omega.shape, twist.shape[:-1] + (len(kin.wheels),)))
-        slip[...] = apply(kin.M, twist)
-        np.subtract(omega, slip, out=slip)
+    if _fights(kin) and kin.batched:
+        slip = np.subtract(omega, apply(kin.M, twist))
+    elif _fights(kin):
+        # slip = omega - M zeta, block by block into one buffer (no (N+1, n) temporary)
+        slip = np.empty(omega.shape)
+        Mt = np.ascontiguousarray(kin.M.T)
+        for k0 in range(0, len(slip), ROWS_PER_BLOCK):
+            k1 = min(k0 + ROWS_PER_BLOCK, len(slip))
+            np.matmul(twist[k0:k1], Mt, out=slip[k0:k1])
+            np.subtract(omega[k0:k1], slip[k0:k1], out=slip[k0:k1])
     side = apply(kin.S, twist) if kin.S.shape[-2] else None
     return Trajectory(name, tuple(str(w) for w in kin.wheels), t, pose, twist, omega, slip,
                       tuple(str(w) for w in kin.sliding_wheels), side,
