@@ -5,7 +5,7 @@ wheel speeds omega are (n,), M is (n, 3), W is (3, n). Units: u, v in m/s, r in 
 omega in rad/s. Frames: everything here is in the body frame B (x forward, y left).
 
 Each wheel i contributes through its contact-point velocity in its own frame c_i
-(DESIGN.md sections 3 and 11)::
+(docs/design.md, The model)::
 
     (xdot_c, ydot_c) = R(theta)^T [[1, 0, -dy], [0, 1, dx]] zeta    =  (X_i zeta, Y_i zeta)
 

@@ -1,4 +1,4 @@
-"""Motor limits and the twists a robot can make (DESIGN.md section 13).
+"""Motor limits and the twists a robot can make (docs/design.md and the README's limits section).
 
 Pure numpy; scipy (linprog, ConvexHull, SLSQP) is imported inside the functions that need it.
 Frames and units: twists zeta = (u, v, r) in the body frame B (m/s, m/s, rad/s), wheel

@@ -34,7 +34,7 @@ def _not_tiny(value: float) -> float:
 
 
 class WheelKind(str, Enum):
-    """What a wheel's contact does (DESIGN's wheel types; Siegwart & Nourbakhsh sec. 3.2.3).
+    """What a wheel's contact does (docs/design.md, The model; Siegwart & Nourbakhsh sec. 3.2.3).
 
     A ``str`` enum, so it reads and prints as the word in the robot file.
     """

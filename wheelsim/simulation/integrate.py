@@ -8,7 +8,7 @@ batch of one).
 No I/O, no printing; the only errors are :class:`~wheelsim.errors.OptionError`, naming the
 API's parameters (``dt``, ``twists``, ``initial``, ``method``).
 
-The integrators (DESIGN.md section 4):
+The integrators (docs/design.md, Integration):
 
 ``exact``
     Wheel speeds, hence the twist, are held over each step (zero-order hold), so each step

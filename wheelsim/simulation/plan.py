@@ -1,6 +1,6 @@
 """Inputs -> a per-step plan: the wheel speeds, twists and steering angles of every step.
 
-Every way to drive a robot (DESIGN section 5) is a typed input of
+Every way to drive a robot (docs/design.md, The one path) is a typed input of
 :mod:`wheelsim.simulation.inputs`: constant or per-step wheel speeds, constant or per-step
 body twists, a YAML segment schedule or a CSV table. :func:`make_plan` resolves any of
 them, for a robot's kinematics and a time step, into one :class:`Plan`, which the simulator

@@ -1,6 +1,6 @@
 """Schedule files: YAML segments and CSV tables of wheel speeds, parsed and checked.
 
-Three kinds of input (DESIGN.md section 5):
+Three kinds of input (docs/design.md, The one path):
 
 - a constant wheel-speed vector ``--omega`` (n,), rad/s, one per driven wheel in file order;
 - a constant body twist ``--twist`` (u m/s, v m/s, r rad/s), turned into wheel speeds with

@@ -3,7 +3,7 @@
 Written with the heading at mid-step, psi_m = psi + r t / 2, a constant body twist
 (u, v, r) moves the body origin by ``t sinc(r t / 2) R(psi_m) (u, v)`` in the ground frame
 and turns it by r t. That is the exponential of the twist (a circular arc, a line when
-r = 0), the form DESIGN's ``(sin th / th, (1 - cos th) / th)`` takes rotated by half a step:
+r = 0), the form ``(sin th / th, (1 - cos th) / th)`` takes rotated by half a step:
 no cancelling ``1 - cos`` and no special case at r = 0 beyond sinc's own. The exact
 integrator, the closed-form arc and the world-frame schedule segments all use it.
 """
