@@ -21,7 +21,6 @@ from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
 from .common import WRITTEN, echo, echo_json, parse_floats
-from .common import _plain as plain
 from .run_command import plan_outputs, summary_dict, summary_text
 
 T = TypeVar("T")
@@ -198,7 +197,7 @@ def drift(
         m = result.moments
         write_drift_png(paths["png"], rob.name, result.t, m.odometry_mean, m.error_mean, m.cov, result.predicted,
                         m.final_truth)
-    write_text(paths["json"], json.dumps(plain(summary), indent=2, allow_nan=False) + "\n")
+    write_text(paths["json"], json.dumps(summary, indent=2, allow_nan=False) + "\n")
     if json_out:
         echo_json(summary)
         return
@@ -206,7 +205,8 @@ def drift(
 
 
 FLAGS = {"runs": "--runs", "workers": "--workers", "scheduler": "--scheduler", "omega": "--omega",
-         "twist": "--twist", "schedule": "--schedule", "dt": "--dt", "duration": "--duration", "robot": "ROBOT"}
+         "twist": "--twist", "schedule": "--schedule", "dt": "--dt", "duration": "--duration", "robot": "ROBOT",
+         "side": "--side", "speed": "--speed", "turn_rate": "--turn-rate", "fit": "--fit"}
 """Library parameter names -> this command's flags, for error messages."""
 
 
@@ -349,7 +349,7 @@ def calibrate(
     enc = read_log(log, rob, counter_bits, need_truth=True)
     if enc.kind == "ticks" and tpr is None:
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev")
-    result = _flags_fit(lambda: fit_log(rob, enc, fit, tpr))
+    result = _flags(lambda: fit_log(rob, enc, fit, tpr))
     if write is not None:
         write_text(write, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
                                      + ", ".join(f"{n} = {e!r} +- {s:.2g}" for n, e, s in
@@ -375,12 +375,3 @@ def calibrate(
     if write is not None:
         lines.append(f"wrote:        {write}")
     echo("\n".join(lines))
-
-
-def _flags_fit(call: Callable[[], T]) -> T:
-    try:
-        return call()
-    except WheelsimError as exc:
-        if exc.source == "fit":
-            exc.source = "--fit"
-        raise

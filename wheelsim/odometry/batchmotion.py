@@ -1,10 +1,8 @@
 """Many robots of one layout at once: forward maps W (B, 3, n) and exact integration of
 per-step displacements (B, N, 3). Pure numpy, one array operation over the batch axis.
 
-The maps are the model of docs/design.md (rolling rows of the driven wheels,
-sliding rows of fixed and steered wheels scaled by 1/a, least squares over all rows), built
-with the same row functions as :class:`~wheelsim.kinematics.jacobian.Kinematics`, for B
-parameter sets at once.
+The maps are the core's batched Jacobians (:class:`~wheelsim.kinematics.jacobian.Kinematics`
+of a :class:`~wheelsim.model.batch.RobotBatch`): the model of docs/design.md.
 
 Integration is the ``exact`` scheme: a step's body displacement (du, dv, dpsi) (a twist
 times its step) is an SE(2) exponential, the ground displacement
@@ -19,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import KinematicsError
-from ..kinematics.jacobian import contact_rows, roller_rows
+from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
 
 SINC_TERMS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(12))
@@ -27,23 +25,21 @@ SINC_TERMS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(12))
 
 
 def forward_maps(robot: Robot, params: np.ndarray) -> np.ndarray:
-    """W (B, 3, n_driven) for parameter sets ``params`` (B, 5, n): a, theta, dx, dy, phi (m, rad).
+    """W (B, 3, n_driven) for parameter sets ``params`` (B, 5, n): a, theta, dx, dy, phi (m, rad),
+    the core's batched Jacobians of a RobotBatch of ``robot``'s layout.
 
     Refuses robots whose forward map is not the least-squares one (a measured skid model)
     or depends on steering angles (steered wheels).
     """
-    w = robot.arrays()
-    if robot.skid is not None or any(k == "steered" for k in w.kind):
+    from ..model.batch import RobotBatch
+
+    if robot.skid is not None or any(w.type == "steered" for w in robot.wheels):
         what = "a measured skid model" if robot.skid is not None else "steered wheels"
         raise KinematicsError(f"robot {robot.name!r} has {what}; drift studies take robots whose wheels are "
                               "fixed, rollers or castors", source="robot")
-    a, theta, dx, dy, phi = (params[:, i] for i in range(5))
-    roller = np.array([k == "roller" for k in w.kind])
-    rolling = roller_rows(a, theta, dx, dy, np.where(roller, phi, 0.0))[:, w.driven]
-    sliding = np.array([k == "fixed" for k in w.kind])
-    _, Y = contact_rows(theta, dx, dy)
-    rows = np.concatenate([rolling, (Y / a[..., None])[:, sliding]], axis=1)
-    return np.linalg.pinv(rows)[:, :, : rolling.shape[1]]
+    batch = RobotBatch.of(robot, size=len(params), a=params[:, 0], theta=params[:, 1], dx=params[:, 2],
+                          dy=params[:, 3], phi=params[:, 4])
+    return Kinematics.of(batch).W
 
 
 def sinc(h: np.ndarray) -> np.ndarray:

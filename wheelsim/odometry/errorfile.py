@@ -68,7 +68,10 @@ class WheelErrors(BaseModel):
     dy: Spread | None = Field(None, description="position along body y, m")
     phi: Spread | None = Field(None, description="roller angle, angle_unit (roller wheels only)")
 
-    _numbers = field_validator(*PARAMETERS, mode="before")(lambda cls, v: _number_is_sigma(v))
+    @field_validator(*PARAMETERS, mode="before")
+    @classmethod
+    def _numbers(cls, value: Any) -> Any:
+        return _number_is_sigma(value)
 
 
 class Encoders(BaseModel):
