@@ -61,10 +61,11 @@ def sinc(h: np.ndarray) -> np.ndarray:
     return out
 
 
-def integrate_components(du: np.ndarray, dv: np.ndarray, dpsi: np.ndarray, x0: Any = 0.0, y0: Any = 0.0,
+def integrate_components(du: np.ndarray, dv: np.ndarray | None, dpsi: np.ndarray, x0: Any = 0.0, y0: Any = 0.0,
                          psi0: Any = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """x, y, psi (B, N+1) from per-step body displacements du, dv (m) and dpsi (rad), each
-    (B, N) with contiguous rows; start x0, y0, psi0 scalars or (B, 1). Ground frame."""
+    (B, N) with contiguous rows (dv None: no lateral motion, a differential drive's case);
+    start x0, y0, psi0 scalars or (B, 1). Ground frame."""
     m, n = dpsi.shape
     psi = np.empty((m, n + 1))
     psi[:, :1] = psi0
@@ -75,17 +76,19 @@ def integrate_components(du: np.ndarray, dv: np.ndarray, dpsi: np.ndarray, x0: A
     half += psi[:, :-1]  # the heading at mid-step
     c = np.cos(half)
     s = np.sin(half, out=half)
-    u = du * scale
-    v = np.multiply(dv, scale, out=scale)
     x = np.empty((m, n + 1))
     y = np.empty((m, n + 1))
     x[:, :1], y[:, :1] = x0, y0
     xs, ys = x[:, 1:], y[:, 1:]
+    u = np.multiply(du, scale, out=scale if dv is None else None)
     np.multiply(u, c, out=xs)
-    xs -= v * s
     np.multiply(u, s, out=ys)
-    np.multiply(v, c, out=v)
-    ys += v
+    if dv is not None:
+        v = np.multiply(dv, scale, out=scale)
+        s *= v
+        xs -= s
+        c *= v
+        ys += c
     np.cumsum(xs, axis=1, out=xs)
     np.cumsum(ys, axis=1, out=ys)
     xs += x[:, :1]

@@ -151,17 +151,22 @@ def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
     return np.diff(np.floor(angle / tick), axis=1) * tick
 
 
-def _body(W: np.ndarray, rolled: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """du, dv, dpsi (m, N) = W (m, 3, n) applied to wheel angles rolled (m, n, N)."""
-    out = []
+def _body(W: np.ndarray, rolled: np.ndarray) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+    """du, dv, dpsi (m, N) = W (m, 3, n) applied to wheel angles rolled (m, n, N); dv None when
+    W's v row is zero (a differential drive cannot move sideways)."""
+    out: list[np.ndarray | None] = []
     for row in range(3):
-        acc = np.zeros(rolled.shape[::2])
-        for i in range(rolled.shape[1]):
-            w = W[:, row, i]
-            if np.any(w):  # a differential drive's v row is zero: skip it
-                acc += w[:, None] * rolled[:, i]
+        used = [i for i in range(rolled.shape[1]) if np.any(W[:, row, i])]
+        if not used:
+            out.append(None if row == 1 else np.zeros(rolled.shape[::2]))
+            continue
+        acc = W[:, row, used[0], None] * rolled[:, used[0]]
+        for i in used[1:]:
+            acc += W[:, row, i, None] * rolled[:, i]
         out.append(acc)
-    return out[0], out[1], out[2]
+    du, dv, dpsi = out
+    assert du is not None and dpsi is not None
+    return du, dv, dpsi
 
 
 def run_block(study: Study, block: int, size: int) -> Moments:
