@@ -179,7 +179,7 @@ def _read_table(source: str) -> tuple[list[str], np.ndarray]:
     if len(set(header)) != len(header):
         dup = next(h for h in header if header.count(h) > 1)
         raise LogFileError(f"column {dup!r} appears twice", source=source, line=1)
-    rows = [line for line in lines[1:]]
+    rows = lines[1:]
     while rows and not rows[-1].strip():
         rows.pop()
     data = np.empty((len(rows), len(header)))
