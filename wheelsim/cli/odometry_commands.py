@@ -6,13 +6,12 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Callable
-from typing import Annotated, Any, TypeVar
+from typing import Annotated, Any
 
 import numpy as np
 import typer
 
-from ..errors import OptionError, WheelsimError
+from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
@@ -22,8 +21,6 @@ from ..output.table import write_table, write_text
 from . import app
 from .common import WRITTEN, echo, echo_json, parse_floats
 from .run_command import plan_outputs, summary_dict, summary_text
-
-T = TypeVar("T")
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/differential.yaml.",
                                          show_default=False)]
@@ -183,8 +180,8 @@ def drift(
     for path in paths.values():
         check_target(path)
     prepare_dir(out)
-    result = _flags(lambda: study(rob, model, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration,
-                                  dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler))
+    result = study(rob, model, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration,
+                                  dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler)
     summary = result.summary()
     summary["files"] = paths
     summary["units"] = {"final_time": "s", "final_error_mean": ["m", "m", "rad"], "final_odometry_mean": ["m", "m", "rad"],
@@ -202,22 +199,6 @@ def drift(
         echo_json(summary)
         return
     echo(_drift_text(summary))
-
-
-FLAGS = {"runs": "--runs", "workers": "--workers", "scheduler": "--scheduler", "omega": "--omega",
-         "twist": "--twist", "schedule": "--schedule", "dt": "--dt", "duration": "--duration", "robot": "ROBOT",
-         "side": "--side", "speed": "--speed", "turn_rate": "--turn-rate", "fit": "--fit"}
-"""Library parameter names -> this command's flags, for error messages."""
-
-
-def _flags(call: Callable[[], T]) -> T:
-    """Run a library call, naming its refusals by this command's flags instead of parameters."""
-    try:
-        return call()
-    except WheelsimError as exc:
-        if exc.source in FLAGS:
-            exc.source = FLAGS[exc.source]
-        raise
 
 
 def _drift_text(s: dict[str, Any]) -> str:
@@ -281,7 +262,7 @@ def umbmark(
     model = load_errors(errors)
     tol = model.resolve(rob)
     _write_target(write, robot, errors)
-    result = _flags(lambda: square_test(rob, tol, model.seed if seed is None else seed, side, runs, speed, turn_rate, dt))
+    result = square_test(rob, tol, model.seed if seed is None else seed, side, runs, speed, turn_rate, dt)
     if write is not None and result.corrected is None:
         raise OptionError(f"robot {rob.name!r} is not a differential drive: UMBmark's corrections (E_d, E_b) "
                           "do not apply", source="--write")
@@ -349,7 +330,7 @@ def calibrate(
     enc = read_log(log, rob, counter_bits, need_truth=True)
     if enc.kind == "ticks" and tpr is None:
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev")
-    result = _flags(lambda: fit_log(rob, enc, fit, tpr))
+    result = fit_log(rob, enc, fit, tpr)
     if write is not None:
         write_text(write, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
                                      + ", ".join(f"{n} = {e!r} +- {s:.2g}" for n, e, s in
