@@ -35,11 +35,12 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
 
 from wheelsim.model.robotfile import load_robot  # noqa: E402
-from wheelsim.odometry.batchmotion import forward_maps, integrate_steps  # noqa: E402
+from wheelsim.odometry.batchmotion import forward_maps  # noqa: E402
 from wheelsim.odometry.distribute import run_study  # noqa: E402
 from wheelsim.odometry.drift import Study, blocks_of  # noqa: E402
 from wheelsim.odometry.errorfile import parse_errors  # noqa: E402
 from wheelsim.odometry.perturb import draw_block  # noqa: E402
+from wheelsim.simulation.integrate import integrate  # noqa: E402
 
 ERRORS = """seed: 1
 wheels:
@@ -79,8 +80,8 @@ def main() -> None:
     def batch_alone() -> None:
         for b, size in blocks_of(args.runs):
             params = draw_block(robot, tol, 1, b, size)
-            integrate_steps(np.matmul(np.broadcast_to(dphi, (size,) + dphi.shape), forward_maps(robot, params)
-                                      .transpose(0, 2, 1)), study.initial)
+            integrate(np.matmul(np.broadcast_to(dphi, (size,) + dphi.shape), forward_maps(robot, params)
+                                .transpose(0, 2, 1)), 1.0, study.initial)
 
     t_drift = best(lambda: run_study(study, args.runs), args.repeat)
     t_batch = best(batch_alone, args.repeat)

@@ -23,7 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.robot import Robot
-from .batchmotion import forward_maps, integrate_components
+from ..simulation.integrate import integrate
+from .batchmotion import forward_maps
 from .errorfile import Tolerances
 from .perturb import ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
 
@@ -94,35 +95,31 @@ class Moments:
         return self.error_m2 / max(self.count - 1, 1)
 
 
-Poses = tuple[np.ndarray, np.ndarray, np.ndarray]
-"""x, y, psi, each (m, N+1) (or (1, N+1) when every run's is the same): m, m, rad."""
-
-
-def _moments(truth: Poses, odometry: Poses) -> Moments:
-    m = len(truth[0])
-    error = [np.subtract(o, t) for o, t in zip(odometry, truth)]
-    mean = np.stack([e.mean(axis=0) for e in error], axis=1)
-    for j, e in enumerate(error):
-        e -= mean[:, j]
-    m2 = np.empty(mean.shape + (3,))
+def _moments(truth: np.ndarray, odometry: np.ndarray) -> Moments:
+    """Moments of the runs' poses (m, N+1, 3); odometry may be (1, N+1, 3), shared by all."""
+    m = len(truth)
+    # components apart and contiguous: each product below is one pass over (m, N+1)
+    error = np.moveaxis(odometry - truth, 2, 0).copy()
+    mean = error.mean(axis=1)                                # (3, N+1)
+    error -= mean[:, None, :]
+    m2 = np.empty((error.shape[2], 3, 3))
     for i in range(3):
         for j in range(i, 3):
             m2[:, i, j] = m2[:, j, i] = np.einsum("rk,rk->k", error[i], error[j])
-    odo_mean = np.stack([np.broadcast_to(o, (m, o.shape[1])).mean(axis=0) for o in odometry], axis=1)
-    ends = [np.stack([np.broadcast_to(c, (m, c.shape[1]))[:, -1] for c in poses], axis=1) for poses in (truth, odometry)]
-    return Moments(m, mean, m2, odo_mean, ends[0], ends[1])
+    shared = np.broadcast_to(odometry, truth.shape)
+    return Moments(m, mean.T.copy(), m2, shared.mean(axis=0), truth[:, -1].copy(), shared[:, -1].copy())
 
 
 def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, enc_rng: np.random.Generator
-               ) -> tuple[Poses, Poses]:
-    """True and odometry poses of robots with parameters ``params`` (m, 5, n) driving
-    ``study``'s wheel angles, with noise from the two generators (drawn in run order:
-    slip (m, n, N), encoders (m, n, N+1))."""
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """True and odometry poses (m, N+1, 3) of robots with parameters ``params`` (m, 5, n)
+    driving ``study``'s wheel angles, with noise from the two generators (drawn in run order:
+    slip (m, n, N), encoders (m, n, N+1)). The odometry is (1, N+1, 3) when its readings are
+    noise-free, hence the same for every run."""
     robot, tol, dphi = study.robot, study.tol, study.dphi
     m, (steps, n) = len(params), dphi.shape
     W_true = forward_maps(robot, params)                 # (m, 3, n)
     W_nom = forward_maps(robot, nominal(robot)[None])[0]
-    x0, y0, psi0 = (float(c) for c in study.initial)
     rolled = np.zeros((m, n, steps))
     if tol.k > 0:
         # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
@@ -130,11 +127,12 @@ def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, 
         a = params[:, 0][:, robot.arrays().driven]       # (m, n)
         rolled *= np.sqrt(tol.k * np.abs(dphi.T))[None] / np.sqrt(a)[:, :, None]
     rolled += dphi.T[None]
-    truth = integrate_components(*_body(W_true, rolled), x0, y0, psi0)
+    # each step's body displacement, integrated as a twist held for one unit of time
+    truth = integrate(_body(W_true, rolled), 1.0, study.initial)
     if tol.ticks_per_rev is None or tol.noise == 0:
         # readings without noise are the same for every run: one odometry serves them all
         read = dphi.T[None] if tol.ticks_per_rev is None else _quantised(dphi, tol.tick)[None]
-        return truth, integrate_components(*_body(W_nom[None], read), x0, y0, psi0)
+        return truth, integrate(_body(W_nom[None], read), 1.0, study.initial)
     angle = np.vstack([np.zeros((1, n)), np.cumsum(dphi, axis=0)]).T / tol.tick   # (n, N+1) in ticks
     ticks = enc_rng.standard_normal((m, n, steps + 1))
     ticks *= tol.noise
@@ -142,7 +140,7 @@ def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, 
     np.floor(ticks, out=ticks)
     read = np.diff(ticks, axis=2)
     read *= tol.tick
-    return truth, integrate_components(*_body(W_nom[None], read), x0, y0, psi0)
+    return truth, integrate(_body(W_nom[None], read), 1.0, study.initial)
 
 
 def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
@@ -151,22 +149,16 @@ def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
     return np.diff(np.floor(angle / tick), axis=1) * tick
 
 
-def _body(W: np.ndarray, rolled: np.ndarray) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
-    """du, dv, dpsi (m, N) = W (m, 3, n) applied to wheel angles rolled (m, n, N); dv None when
-    W's v row is zero (a differential drive cannot move sideways)."""
-    out: list[np.ndarray | None] = []
+def _body(W: np.ndarray, rolled: np.ndarray) -> np.ndarray:
+    """Body displacements (m, N, 3) = W (m, 3, n) applied to wheel angles rolled (m, n, N)."""
+    m, n, steps = rolled.shape
+    out = np.zeros((max(m, len(W)), steps, 3))
     for row in range(3):
-        used = [i for i in range(rolled.shape[1]) if np.any(W[:, row, i])]
-        if not used:
-            out.append(None if row == 1 else np.zeros(rolled.shape[::2]))
-            continue
-        acc = W[:, row, used[0], None] * rolled[:, used[0]]
-        for i in used[1:]:
-            acc += W[:, row, i, None] * rolled[:, i]
-        out.append(acc)
-    du, dv, dpsi = out
-    assert du is not None and dpsi is not None
-    return du, dv, dpsi
+        for i in range(n):
+            w = W[:, row, i]
+            if np.any(w):  # a differential drive's v row is zero: skip it
+                out[:, :, row] += w[:, None] * rolled[:, i]
+    return out
 
 
 def run_block(study: Study, block: int, size: int) -> Moments:

@@ -21,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.robot import Robot
-from .batchmotion import forward_maps, integrate_steps
+from ..simulation.integrate import integrate
+from .batchmotion import forward_maps
 from .errorfile import PARAMETERS, Tolerances
 from .perturb import nominal
 
@@ -77,7 +78,7 @@ def predicted_covariance(robot: Robot, tol: Tolerances, dphi: np.ndarray,
     p0 = nominal(robot)
     W = forward_maps(robot, p0[None])[0]
     d = dphi @ W.T
-    path = integrate_steps(d[None], eta0)[0]
+    path = integrate(d, 1.0, eta0)
     n_steps = len(dphi)
     B = _step_jacobian(d, path[:-1, 2]) @ W                     # (N, 3, n)
     # e(p) = (J p, 0) with J the quarter turn: Phi(m, j) v = v + (e(p_m) - e(p_j)) v_psi
@@ -111,7 +112,7 @@ def predicted_covariance(robot: Robot, tol: Tolerances, dphi: np.ndarray,
         for j, (p, i) in enumerate(pairs):
             params[2 * j, p, i] += h[j]
             params[2 * j + 1, p, i] -= h[j]
-        paths = integrate_steps(np.matmul(dphi, forward_maps(robot, params).transpose(0, 2, 1)), eta0)
+        paths = integrate(np.matmul(dphi, forward_maps(robot, params).transpose(0, 2, 1)), 1.0, eta0)
         S = (paths[0::2] - paths[1::2]) / (2 * h[:, None, None])    # (P, N+1, 3) d eta / d p
         sig = tol.sigma[spread]
         S *= sig[:, None, None]

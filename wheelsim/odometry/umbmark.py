@@ -116,7 +116,7 @@ def umbmark(robot: Robot, tol: Tolerances, seed: int, side: float = 4.0, runs: i
         # noise of the cw runs from block 1's streams, ccw from block 2's (block 0 drew the robot)
         truth, odometry = drive_runs(study, params, generator(seed, 1 + stream, SLIP),
                                      generator(seed, 1 + stream, ENCODERS))
-        errors.append(np.stack([truth[c][:, -1] - odometry[c][:, -1] for c in (0, 1)], axis=1))
+        errors.append(truth[:, -1, :2] - np.broadcast_to(odometry, truth.shape)[:, -1, :2])
     cw, ccw = errors
     pair = differential_pair(robot)
     if pair is None:
