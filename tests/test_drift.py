@@ -143,3 +143,12 @@ def test_drift_names_a_bad_error_file_line(tmp_path: Path, capsys: pytest.Captur
                                "--out", str(tmp_path / "out")], capsys)
     assert_refused(code, out, err, f"{errors}:3", "wheels.lefty", "did you mean 'left'")
     assert not (tmp_path / "out").exists()
+
+
+def test_drift_refuses_steered_robots(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    errors = tmp_path / "errors.yaml"
+    errors.write_text("slip: {k: 1.0e-4}\n")
+    code, out, err = run_main(["drift", str(ROBOTS / "swerve.yaml"), "--errors", str(errors), "--twist", "0.1,0,0",
+                               "--out", str(tmp_path / "out")], capsys)
+    assert_refused(code, out, err, "swerve", "steered wheels")
+    assert not list((tmp_path / "out").glob("*"))

@@ -26,8 +26,8 @@ def forward_maps(robot: Robot, params: np.ndarray) -> np.ndarray:
 
     if robot.skid is not None or any(w.type == "steered" for w in robot.wheels):
         what = "a measured skid model" if robot.skid is not None else "steered wheels"
-        raise KinematicsError(f"robot {robot.name!r} has {what}; drift studies take robots whose wheels are "
-                              "fixed, rollers or castors", source="robot")
+        raise KinematicsError(f"robot {robot.name!r} has {what}; drift studies and UMBmark take robots whose "
+                              "wheels are fixed, rollers or castors", hint="odometry and calibrate take any robot")
     batch = RobotBatch.of(robot, size=len(params), a=params[:, 0], theta=params[:, 1], dx=params[:, 2],
                           dy=params[:, 3], phi=params[:, 4])
     return Kinematics.of(batch).W
