@@ -82,5 +82,5 @@ def test_umbmark_never_overwrites_its_robot(tmp_path: Path, capsys: pytest.Captu
     before = robot.read_bytes()
     code, out, err = run_main(["umbmark", str(robot), "--errors", str(_errors(tmp_path / "e.yaml", 1.002, 1.0)),
                                "--write", str(robot)], capsys)
-    assert_refused(code, out, err, "overwrite an input")
+    assert_refused(code, out, err, "would overwrite the robot file")
     assert robot.read_bytes() == before

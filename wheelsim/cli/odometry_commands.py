@@ -15,7 +15,6 @@ from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
-from ..output.atomic import check_target, prepare_dir
 from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
@@ -177,24 +176,25 @@ def drift(
     paths = {key: os.path.join(out, f"{rob.name}_drift.{key}") for key in ("json", "csv", "png")}
     if no_png:
         del paths["png"]
-    for path in paths.values():
-        check_target(path)
-    prepare_dir(out)
+    outs = OutputSet(paths, {"robot file": robot, "error file": errors, "schedule": schedule})
     result = study(rob, model, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration,
-                                  dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler)
+                   dt=dt, runs=runs, seed=seed, workers=workers, scheduler=scheduler)
     summary = result.summary()
     summary["files"] = paths
     summary["units"] = {"final_time": "s", "final_error_mean": ["m", "m", "rad"], "final_odometry_mean": ["m", "m", "rad"],
                         "final_error_cov": "m^2, m rad, rad^2 (x, y, psi)", "predicted_cov": "m^2, m rad, rad^2 (x, y, psi)",
                         "ellipse_95": "axes m, angle rad", "predicted_ellipse_95": "axes m, angle rad"}
-    write_table(paths["csv"], *result.table())
-    if "png" in paths:
-        from ..pictures.drift_plot import write_drift_png
+    with outs:  # all three files or none
+        write_table(outs.temp("csv"), *result.table())
+        if "png" in paths:
+            from ..pictures.drift_plot import write_drift_png
 
-        m = result.moments
-        write_drift_png(paths["png"], rob.name, result.t, m.odometry_mean, m.error_mean, m.cov, result.predicted,
-                        m.final_truth)
-    write_text(paths["json"], json.dumps(summary, indent=2, allow_nan=False) + "\n")
+            m = result.moments
+            write_drift_png(outs.temp("png"), rob.name, result.t, m.odometry_mean, m.error_mean, m.cov,
+                            result.predicted, m.final_truth)
+        write_text(outs.temp("json"), json.dumps(summary, indent=2, allow_nan=False) + "\n")
+        outs.commit()
+    WRITTEN.extend(paths.values())
     if json_out:
         echo_json(summary)
         return
@@ -219,15 +219,17 @@ def _drift_text(s: dict[str, Any]) -> str:
     ])
 
 
-def _write_target(path: str | None, *inputs: str) -> None:
-    """Refuse a --write path that is a directory or one of the command's inputs."""
-    if path is None:
+def _write_set(path: str | None, inputs: dict[str, str]) -> OutputSet | None:
+    """The one-file output set of --write (refusing a path that is a directory or an input)."""
+    return None if path is None else OutputSet({"written robot": path}, inputs)
+
+
+def _write_robot(outs: OutputSet | None, text: str) -> None:
+    if outs is None:
         return
-    check_target(path)
-    for given in inputs:
-        if os.path.exists(path) and os.path.exists(given) and os.path.samefile(path, given):
-            raise OptionError("would overwrite an input file", source=path, hint="write the corrected robot elsewhere")
-    prepare_dir(os.path.dirname(path) or ".")
+    with outs:
+        write_text(outs.temp("written robot"), text)
+        WRITTEN.extend(outs.commit().values())
 
 
 @app.command()
@@ -261,7 +263,7 @@ def umbmark(
     rob = load_robot(robot)
     model = load_errors(errors)
     tol = model.resolve(rob)
-    _write_target(write, robot, errors)
+    outs = _write_set(write, {"robot file": robot, "error file": errors})
     result = square_test(rob, tol, model.seed if seed is None else seed, side, runs, speed, turn_rate, dt)
     if write is not None and result.corrected is None:
         raise OptionError(f"robot {rob.name!r} is not a differential drive: UMBmark's corrections (E_d, E_b) "
@@ -277,7 +279,7 @@ def umbmark(
         summary["corrected"] = {"wheels": {w.name: {"a": w.a, "dy": w.dy} for w in driven},
                                 "track": abs(driven[0].dy - driven[1].dy), "file": write}
     if write is not None and result.corrected is not None:
-        write_text(write, robot_text(result.corrected, f"{rob.name}, corrected by wheelsim umbmark (Borenstein & Feng "
+        _write_robot(outs, robot_text(result.corrected, f"{rob.name}, corrected by wheelsim umbmark (Borenstein & Feng "
                                                        f"1996) from {robot}:\nE_d = {result.e_d!r}, E_b = {result.e_b!r}"))
     if json_out:
         echo_json(summary)
@@ -326,13 +328,13 @@ def calibrate(
 
     rob = load_robot(robot)
     tpr = _ticks(ticks_per_rev)
-    _write_target(write, robot, log)
+    outs = _write_set(write, {"robot file": robot, "log": log})
     enc = read_log(log, rob, counter_bits, need_truth=True)
     if enc.kind == "ticks" and tpr is None:
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev")
     result = fit_log(rob, enc, fit, tpr)
     if write is not None:
-        write_text(write, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
+        _write_robot(outs, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
                                      + ", ".join(f"{n} = {e!r} +- {s:.2g}" for n, e, s in
                                                  zip(result.names, result.estimate, result.stderr))))
     summary = {
