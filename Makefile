@@ -26,8 +26,8 @@ $(BROWSER):
 	  apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends chromium chromium-driver; \
 	else echo "make: not root, so not installing chromium chromium-driver (the browser test needs them)"; fi
 
-## make test: the whole suite
-test: $(READY) $(BROWSER)
+## make test: the linters (ruff, mypy --strict on wheelsim/), then the whole suite
+test: $(READY) $(BROWSER) lint
 	$(BIN)/python -m pytest
 
 ## make lint: ruff and mypy (strict on wheelsim/)
