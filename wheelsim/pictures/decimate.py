@@ -25,6 +25,8 @@ import numpy as np
 
 CHUNK = 1 << 20
 """Rows processed at once by the linear passes (bounds their temporary memory)."""
+RDP_WINDOW = 128
+"""Ramer-Douglas-Peucker starts from segments of this many points (see :func:`_rdp`)."""
 
 
 def _grid_rows(px: np.ndarray, cell: float) -> np.ndarray:
@@ -32,48 +34,55 @@ def _grid_rows(px: np.ndarray, cell: float) -> np.ndarray:
     n = len(px)
     if n <= 2:
         return np.arange(n)
-    keep: list[np.ndarray] = []
+    # a mask, not np.unique of the row lists: linear, and unique's sort or hash costs seconds at 1e6
+    keep = np.zeros(n, bool)
+    keep[0] = keep[-1] = True
     for start in range(0, n, CHUNK):
         stop = min(n, start + CHUNK + 1)  # one row of overlap: the change test needs the next row
         cells = np.floor(px[start:stop] / cell)
-        change = np.any(cells[1:] != cells[:-1], axis=1)  # change[i]: row start+i -> start+i+1
-        # a row is kept when it is the last of its run (change after it) or the first (change before it)
-        last = np.flatnonzero(change) + start
-        first = last + 1
-        keep.append(last)
-        keep.append(first)
-    rows = np.unique(np.concatenate([np.array([0, n - 1]), *keep]))
-    return rows[(rows >= 0) & (rows < n)]
+        change = np.flatnonzero(np.any(cells[1:] != cells[:-1], axis=1)) + start  # row -> row + 1 changes cell
+        keep[change] = True       # the last row of a run
+        keep[change + 1] = True   # the first row of the next
+    return np.flatnonzero(keep)
 
 
 def _rdp(px: np.ndarray, tol: float) -> np.ndarray:
-    """Ramer-Douglas-Peucker on (M, 2) points: indices kept so every point is within tol of the result."""
+    """Ramer-Douglas-Peucker on (M, 2) points: indices kept so every point is within tol of the result.
+
+    Level by level rather than segment by segment: each pass measures every unsettled point
+    against the chord of its segment at once, splits every segment whose farthest point is
+    beyond tol at that point, and settles the others. A few dozen numpy passes however many
+    points are kept (a path of many laps keeps tens of thousands).
+    """
     m = len(px)
     if m <= 2:
         return np.arange(m)
     keep = np.zeros(m, bool)
     keep[0] = keep[-1] = True
-    stack = [(0, m - 1)]
-    while stack:
-        i, j = stack.pop()
-        if j - i < 2:
-            continue
-        a, b = px[i], px[j]
-        seg = px[i + 1: j]
+    # start from windows of RDP_WINDOW points: a few more points kept, and a few passes instead
+    # of one per halving of the whole path (a path of many laps splits unevenly)
+    keep[::RDP_WINDOW] = True
+    todo = np.flatnonzero(~keep)  # points not yet kept nor settled, increasing
+    while todo.size:
+        k = np.flatnonzero(keep)
+        seg = np.searchsorted(k, todo) - 1  # the kept point before each: its segment's start
+        a, b = px[k[seg]], px[k[seg + 1]]
         d = b - a
-        length = math.hypot(float(d[0]), float(d[1]))
-        if length == 0.0:
-            dist = np.hypot(seg[:, 0] - a[0], seg[:, 1] - a[1])
-        else:
-            # distance to the segment (not the infinite line): a path that doubles back is kept
-            s = np.clip(((seg[:, 0] - a[0]) * d[0] + (seg[:, 1] - a[1]) * d[1]) / (length * length), 0.0, 1.0)
-            dist = np.hypot(seg[:, 0] - (a[0] + s * d[0]), seg[:, 1] - (a[1] + s * d[1]))
-        k = int(np.argmax(dist))
-        if dist[k] > tol:
-            k += i + 1
-            keep[k] = True
-            stack.append((i, k))
-            stack.append((k, j))
+        L2 = d[:, 0] ** 2 + d[:, 1] ** 2
+        p = px[todo] - a
+        # distance to the segment (not the infinite line): a path that doubles back is kept
+        s = np.clip(np.where(L2 > 0, (p[:, 0] * d[:, 0] + p[:, 1] * d[:, 1]) / np.where(L2 > 0, L2, 1.0), 0.0), 0.0, 1.0)
+        dist = np.hypot(p[:, 0] - s * d[:, 0], p[:, 1] - s * d[:, 1])
+        starts = np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]])
+        worst = np.maximum.reduceat(dist, starts)
+        group = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(todo)]))
+        split = worst[group] > tol
+        if not split.any():
+            break
+        # the first farthest point of each segment that splits is kept; its segment's points stay to do
+        far = todo[_first_per_group(split & (dist == worst[group]), group)]
+        keep[far] = True
+        todo = todo[split & ~keep[todo]]
     return np.flatnonzero(keep)
 
 
@@ -112,7 +121,8 @@ def column_rows(t: np.ndarray, values: np.ndarray, columns: int) -> np.ndarray:
     span = float(t[-1] - t[0])
     if not span > 0:
         return np.array([0, n - 1])
-    parts = [np.array([0, n - 1])]
+    keep = np.zeros(n, bool)
+    keep[0] = keep[-1] = True
     # in chunks, so temporaries stay bounded; a column cut by a chunk boundary keeps the
     # extremes of both pieces (a few rows more, never fewer)
     for start in range(0, n, CHUNK):
@@ -120,16 +130,17 @@ def column_rows(t: np.ndarray, values: np.ndarray, columns: int) -> np.ndarray:
         col = np.minimum(((t[start:stop] - t[0]) / span * columns).astype(np.int64), columns - 1)
         starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])  # first row of each occupied column
         ends = np.r_[starts[1:] - 1, stop - start - 1]
-        parts += [starts + start, ends + start]
+        keep[starts + start] = True
+        keep[ends + start] = True
         colid = np.repeat(np.arange(len(starts)), ends - starts + 1)
         for j in range(v.shape[1]):
             s = v[start:stop, j]
             s = np.where(np.isfinite(s), s, 0.0)
             lo = np.minimum.reduceat(s, starts)
             hi = np.maximum.reduceat(s, starts)
-            parts.append(_first_per_group(s == lo[colid], colid) + start)
-            parts.append(_first_per_group(s == hi[colid], colid) + start)
-    return np.unique(np.concatenate(parts))
+            keep[_first_per_group(s == lo[colid], colid) + start] = True
+            keep[_first_per_group(s == hi[colid], colid) + start] = True
+    return np.flatnonzero(keep)
 
 
 def _first_per_group(mask: np.ndarray, group: np.ndarray) -> np.ndarray:
