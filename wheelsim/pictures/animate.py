@@ -39,7 +39,7 @@ from ..model.robot import Robot
 from ..output.atomic import atomic_file
 from ..simulation.trajectory import Trajectory
 from . import colours as C
-from . import decimate, draw, plot
+from . import draw, plot
 
 DEFAULT_SIZE = (480, 480)
 DEFAULT_MAX_FRAMES = 500
@@ -217,10 +217,11 @@ class _PixelMap:
 
 
 def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
-                size: tuple[int, int]) -> tuple[Any, _PixelMap, float, float]:
+                size: tuple[int, int]) -> tuple[Any, _PixelMap, float, float, np.ndarray]:
     """Render the still parts once with matplotlib.
 
-    Returns the P-mode background, the pixel map, the font scale and metres per pixel.
+    Returns the P-mode background, the pixel map, the font scale, metres per pixel and the
+    path's rows decimated to half a pixel (drawn faint here, and as the trail by the frames).
     ``angles`` are the wheel angles at ``ext_rows`` (for the extent).
     """
     from PIL import Image
@@ -255,7 +256,7 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
         palette += list(c)
     palette += [0] * (768 - len(palette))
     bg.putpalette(palette)
-    return bg, pixmap, k, (limits[1] - limits[0]) / aw
+    return bg, pixmap, k, (limits[1] - limits[0]) / aw, rows
 
 
 def _flat(points: np.ndarray) -> list[float]:
@@ -309,7 +310,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             return draw.trajectory_angles(robot, fp, traj, r)
         return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
 
-    bg, pix, scale, mpp = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size)
+    bg, pix, scale, mpp, trail_rows = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size)
     small = draw.wheel_pixels(fp, mpp)
     factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
     fpd = draw.enlarged(fp, factor)
@@ -323,8 +324,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     wheels = pix(draw.to_world(draw.wheel_polygons(fpd, a), poses, per_pose=True))                 # (F, n, 4, 2)
     stripes = pix(draw.to_world(draw.wheel_stripes(fpd, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
     arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a), poses, per_pose=True))             # (F, n, 3, 2)
-    # The trail: the path decimated to half a pixel, plus each frame's own pose.
-    trail_rows = decimate.path_rows(pix(traj.pose[:, :2]), plot.PATH_TOL_PX)
+    # The trail: the path decimated to half a pixel (once, by the background), plus each frame's own pose.
     trail = pix(traj.pose[trail_rows, :2])
     has_stripe = np.isfinite(stripes[..., 0, 0])
     has_arrow = np.isfinite(arrows[..., 0, 0])
