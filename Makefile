@@ -45,6 +45,7 @@ bench: $(READY)
 	$(BIN)/python bench/bench_integrate.py
 	$(BIN)/python bench/bench_pictures.py
 	$(BIN)/python bench/bench_odometry.py
+	$(BIN)/python bench/bench_limits.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -8,11 +8,14 @@
 # mecanum_x.yaml for the standard X layout.
 #   wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5   -> strafes 4.5 m along +y in 10 s
 # Units: metres, angles in degrees.
+# Motor limits (DESIGN.md section 13): a motor rated 3000 rpm through a 50:1 gearbox turns the
+# wheel at 60 rpm = 2 pi rad/s, so max_speed 6.28 rad/s (1.88 m/s at the 0.3 m rim).
+# (No max_accel here: the mission's run below starts at full speed, as the seed's does.)
 name: mecanum
 description: the seed's 4-wheel mecanum (chapter 3), rollers +45/-45/+45/-45, weak in yaw
 body: {length: 0.8, width: 0.6}
 wheels:
-  - {name: front_left,  a: 0.3, theta: 0, dx: 0.3,  dy: 0.2,  phi: 45}
-  - {name: rear_left,   a: 0.3, theta: 0, dx: -0.3, dy: 0.2,  phi: -45}
-  - {name: rear_right,  a: 0.3, theta: 0, dx: -0.3, dy: -0.2, phi: 45}
-  - {name: front_right, a: 0.3, theta: 0, dx: 0.3,  dy: -0.2, phi: -45}
+  - {name: front_left,  a: 0.3, theta: 0, dx: 0.3,  dy: 0.2,  phi: 45, max_speed: 6.28}
+  - {name: rear_left,   a: 0.3, theta: 0, dx: -0.3, dy: 0.2,  phi: -45, max_speed: 6.28}
+  - {name: rear_right,  a: 0.3, theta: 0, dx: -0.3, dy: -0.2, phi: 45, max_speed: 6.28}
+  - {name: front_right, a: 0.3, theta: 0, dx: 0.3,  dy: -0.2, phi: -45, max_speed: 6.28}

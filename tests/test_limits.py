@@ -222,7 +222,7 @@ wheels:
 
 
 def test_box_by_linear_programming_equals_the_vertices_extremes() -> None:
-    # two methods: scipy's LP (bounding_box) and the polar convex hull (polytope_vertices)
+    # two methods: scipy's LP (bounding_box method="lp") and vertex enumeration (polytope_vertices)
     robot = parse_robot("""\
 name: odd
 wheels:
@@ -234,7 +234,7 @@ wheels:
     ts = twist_set(robot)
     vertices = polytope_vertices(ts)
     assert vertices is not None
-    box = bounding_box(ts)
+    box = bounding_box(ts, method="lp")
     for i, axis in enumerate("uvr"):
         assert box[axis][0] == pytest.approx(vertices[:, i].min(), rel=1e-7)
         assert box[axis][1] == pytest.approx(vertices[:, i].max(), rel=1e-7)
@@ -410,3 +410,15 @@ def test_cli_info_limits_json_and_png(limited_x, tmp_path) -> None:  # type: ign
         assert im.size == (1100, 560)
         pixels = np.asarray(im.convert("RGB"), dtype=float)
     assert pixels.std() > 10  # something is drawn
+
+
+def test_vertex_enumeration_and_convex_hull_agree() -> None:
+    # two exact methods: numpy enumeration of constraint triples (<= 16 rows) and Qhull by polarity
+    from wheelsim.kinematics.limits import _vertices, _vertices_by_hull
+
+    rng = np.random.default_rng(11)
+    rows = rng.normal(size=(14, 3))
+    a, b = _vertices(rows), _vertices_by_hull(rows)
+    assert a is not None and len(a) == len(b) >= 4
+    for v in a:
+        assert np.min(np.linalg.norm(b - v, axis=1)) < 1e-9

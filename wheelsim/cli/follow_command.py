@@ -17,7 +17,7 @@ from .common import echo, echo_json, parse_floats, warn
 from .run_command import _show
 
 OPTION_NAMES = {"speed": "--speed", "lookahead": "--lookahead", "tolerance": "--tolerance", "dt": "--dt",
-                "duration": "--duration", "controller": "--controller", "initial": "--initial", "path": "--path",
+                "duration": "--duration", "controller": "--controller", "initial": "--initial",
                 "--duration": "--duration", "--dt": "--dt"}
 """Library parameter names -> this command's flags, for error messages."""
 

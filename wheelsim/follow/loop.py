@@ -161,7 +161,7 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
         need, where = path.tightest_turn(L)
         if need < min_radius * (1 - 1e-6):
             raise KinematicsError(
-                f"robot {robot.name!r} cannot follow {path.source}: near ({where[0]:.3g}, {where[1]:.3g}) m the path "
+                f"robot {robot.name!r} cannot follow {path.source}: near ({round(where[0], 6) + 0.0:.3g}, {round(where[1], 6) + 0.0:.3g}) m the path "
                 f"turns with a radius of {need:.3g} m at lookahead {L:.3g} m, tighter than its minimum turning radius "
                 f"{min_radius:.3g} m (set by max_steer)", source="path",
                 hint=f"a smoother path, or a longer --lookahead (a right-angle corner needs at least "

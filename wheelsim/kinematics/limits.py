@@ -1,6 +1,7 @@
 """Motor limits and the twists a robot can make (docs/design.md and the README's limits section).
 
-Pure numpy; scipy (linprog, ConvexHull, SLSQP) is imported inside the functions that need it.
+Pure numpy; scipy (linprog, SLSQP) is imported inside the functions that need it, and only for
+robots with steered wheels (or when asked for the LP cross-check): a polytope needs none.
 Frames and units: twists zeta = (u, v, r) in the body frame B (m/s, m/s, rad/s), wheel
 speeds in rad/s, angles in radians. Shapes: twists (3,) or (N, 3), wheel speeds (n,) or (N, n).
 
@@ -13,8 +14,8 @@ wheel within its ``max_speed``::
 where A is the subspace of twists the wheels can make at all (``Kinematics.inverse`` accepts
 them; fixed wheels' sliding rows are zero; steered wheels steer, so their sliding rows are
 satisfied by turning). For wheels that do not steer omega_i = M_i zeta is linear and T is a
-convex polytope: its slices and bounding box are computed exactly (vertex enumeration by
-the polar convex hull, linear programming). A driven steered wheel's speed is
+convex polytope: its slices and bounding box are computed exactly (
+numpy vertex enumeration; linear programming as a cross-check). A driven steered wheel's speed is
 |contact velocity| / a, a second-order cone, and a steering limit splits the set into
 forward and reversed branches; those parts use exact ray scaling (every boundary point is
 exact; curves are drawn through many of them) and convex optimisation per branch.
@@ -357,15 +358,25 @@ def extent(ts: TwistSet) -> Extent:
         norm = np.hypot(uv[:, 0], uv[:, 1])
         near = np.flatnonzero(norm >= norm.max() * (1 - 1e-9))
         k = near[np.lexsort((-uv[near, 1], -uv[near, 0]))[0]]
-        fastest = (float(uv[k, 0]), float(uv[k, 1]))
+        fastest = (float(uv[k, 0]) + 0.0, float(uv[k, 1]) + 0.0)
     else:
         fastest = (0.0, 0.0)
     return Extent(pure, box, fastest)
 
 
-def bounding_box(ts: TwistSet) -> dict[str, tuple[float, float]]:
-    """The set's bounding box per component: linear programs (polytopes and steering branches),
-    SLSQP where a driven steered wheel's cone is involved (convex, so its optimum is global)."""
+def bounding_box(ts: TwistSet, method: str = "auto") -> dict[str, tuple[float, float]]:
+    """The set's bounding box per component.
+
+    A polytope's box is the extremes of its vertices (``method="auto"``) or six linear
+    programs (``method="lp"``, scipy's HiGHS; the two agree, which a test checks). Sets with
+    steering limits: a linear program per steering branch; with a driven steered wheel's
+    speed cone: SLSQP per branch (convex, so its optimum is the global one).
+    """
+    if ts.polytope and method == "auto":
+        v = polytope_vertices(ts)
+        if v is not None:
+            return {axis: (float(v[:, i].min()) + 0.0, float(v[:, i].max()) + 0.0) for i, axis in enumerate(AXES)}
+        # unbounded: the LPs say which way
     out = {}
     for i, axis in enumerate(AXES):
         lo = -_maximise(ts, -np.eye(3)[i])
@@ -454,7 +465,7 @@ def slice_polygon(ts: TwistSet, axes: tuple[int, int], rays: int = 720) -> np.nd
     ``axes`` (0, 1) is the u-v slice (r = 0), (0, 2) the u-r slice (v = 0). Returns the
     vertices (m, 2) counter-clockwise in those components (m = 2 for a segment, 0 when only
     zero twist is in the plane), or None when the slice is unbounded (a wheel without a limit).
-    For a polytope the vertices are exact (polar convex hull); otherwise they are ``rays``
+    For a polytope the vertices are exact (vertex enumeration); otherwise they are ``rays``
     exact boundary points, plus every steering-limit edge and polytope corner exactly.
     """
     P = np.zeros((3, 2))
@@ -501,50 +512,76 @@ def slice_polygon(ts: TwistSet, axes: tuple[int, int], rays: int = 720) -> np.nd
 
 
 def _polytope_vertices_2d(rows: np.ndarray) -> np.ndarray | None:
-    """Vertices (m, 2), counter-clockwise, of {y : |rows y| <= 1}; None if unbounded.
-
-    By polarity: the set is the polar of conv(+-rows), so each edge n . x = h of that hull
-    (h > 0) is the vertex n / h.
-    """
-    pts = np.vstack([rows, -rows])
-    if not len(pts) or np.linalg.matrix_rank(pts, tol=1e-12 * max(1.0, float(np.abs(pts).max()))) < 2:
+    """Vertices (m, 2), counter-clockwise, of {y : |rows y| <= 1}; None if unbounded."""
+    v = _vertices(rows)
+    if v is None:
         return None
-    from scipy.spatial import ConvexHull
-
-    hull = ConvexHull(pts)
-    normals, offsets = hull.equations[:, :2], hull.equations[:, 2]
-    v = normals / (-offsets)[:, None]
-    v = _dedupe(v)
     order = np.argsort(np.arctan2(v[:, 1], v[:, 0]))
     return v[order]
+
+
+BRUTE_FORCE_ROWS = 16
+"""Up to this many constraint rows vertices are enumerated in numpy; beyond, scipy's convex hull."""
+VERTEX_BLOCK = 4096
+"""Row subsets solved at a time in vertex enumeration (bounds the temporaries)."""
+
+
+def _vertices(rows: np.ndarray) -> np.ndarray | None:
+    """Vertices (m, k) of the polytope {y in R^k : |rows y| <= 1}, rows (p, k), k = 1..3; None if unbounded.
+
+    Vertex enumeration: every vertex of a k-dimensional polytope is where k independent
+    constraints hold with equality, so each k-subset of rows and each choice of signs is
+    solved (rows_sub y = signs) and the solutions inside every constraint are kept. Exact up
+    to the linear solves' round-off; no sampling. p rows give C(p, k) 2^k candidates, solved
+    in blocks as one batched inverse each (64 wheels in 3-D: 333,312 candidates).
+    """
+    p, k = rows.shape
+    scale = max(1.0, float(np.abs(rows).max(initial=0.0)))
+    if p == 0 or np.linalg.matrix_rank(rows, tol=1e-12 * scale) < k:
+        return None
+    rows = rows[np.linalg.norm(rows, axis=1) > 1e-14 * scale]
+    if len(rows) > BRUTE_FORCE_ROWS and k >= 2:
+        return _vertices_by_hull(rows)
+    signs = np.array(list(itertools.product((1.0, -1.0), repeat=k))).T  # (k, 2^k)
+    subsets = np.array(list(itertools.combinations(range(len(rows)), k)), dtype=np.intp)
+    found = []
+    for c0 in range(0, len(subsets), VERTEX_BLOCK):
+        sub = rows[subsets[c0:c0 + VERTEX_BLOCK]]  # (c, k, k)
+        det = np.linalg.det(sub)
+        ok = np.abs(det) > 1e-12 * scale**k
+        if not ok.any():
+            continue
+        y = np.linalg.solve(sub[ok], np.broadcast_to(signs, (int(ok.sum()),) + signs.shape))  # (c, k, 2^k)
+        y = np.moveaxis(y, 1, 2).reshape(-1, k)
+        inside = np.all(np.abs(y @ rows.T) <= 1 + 1e-9, axis=1)
+        found.append(y[inside])
+    return _dedupe(np.vstack(found)) if found else np.zeros((0, k))
+
+
+def _vertices_by_hull(rows: np.ndarray) -> np.ndarray:
+    """:func:`_vertices` for many rows, by polarity: {y : |rows y| <= 1} is the polar of
+    conv(+-rows), so each facet n . x = h of that hull (h > 0; scipy's Qhull) is the vertex n / h."""
+    from scipy.spatial import ConvexHull
+
+    k = rows.shape[1]
+    hull = ConvexHull(np.vstack([rows, -rows]))
+    normals, offsets = hull.equations[:, :k], hull.equations[:, k]
+    return _dedupe(normals / (-offsets)[:, None])
 
 
 def polytope_vertices(ts: TwistSet) -> np.ndarray | None:
     """Vertices (m, 3) of a polytope set (all constraints linear), exact; None if unbounded.
 
-    Works in the set's own subspace (dimension k = 1, 2 or 3) by polarity: the vertices of
-    {y : |A B y| <= 1} are n / h for the facets n . x = h of conv(+-A B).
+    Works in the set's own subspace (dimension k = 1, 2 or 3): the vertices of
+    {y : |A B y| <= 1} by :func:`_vertices`, mapped back to twists by B.
     """
     if not ts.polytope:
         raise ValueError("polytope_vertices needs a set without steered-wheel constraints")
     k = ts.dimension
-    B = ts.basis
-    rows = ts.A @ B
     if k == 0:
         return np.zeros((1, 3))
-    if len(rows) == 0 or np.linalg.matrix_rank(rows, tol=1e-12 * max(1.0, float(np.abs(rows).max()))) < k:
-        return None
-    if k == 1:
-        h = float(np.max(np.abs(rows)))
-        return np.array([B[:, 0] / h, -B[:, 0] / h])
-    if k == 2:
-        v2 = _polytope_vertices_2d(rows)
-        return None if v2 is None else v2 @ B.T
-    from scipy.spatial import ConvexHull
-
-    hull = ConvexHull(np.vstack([rows, -rows]))
-    normals, offsets = hull.equations[:, :3], hull.equations[:, 3]
-    return _dedupe(normals / (-offsets)[:, None]) @ B.T
+    v = _vertices(ts.A @ ts.basis)
+    return None if v is None else v @ ts.basis.T
 
 
 def _dedupe(v: np.ndarray) -> np.ndarray:
