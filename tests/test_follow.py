@@ -82,6 +82,10 @@ def test_holonomic_robot_follows_a_square_keeping_psi(tmp_path: FsPath) -> None:
     assert res.controller == "pose" and res.reached
     pose = res.trajectory.pose
     assert np.max(np.abs(np.degrees(pose[:, 2]) - 30.0)) < 1e-9  # starts at psi 30 and never turns
+    # started facing 0 instead, it turns to the asked 30 degrees and keeps them round the corners
+    turned = follow(X_MECANUM, path, speed=0.4, tolerance=0.02, initial=(0.0, 0.0, 0.0))
+    late = turned.trajectory.t > 3.0
+    assert turned.reached and np.max(np.abs(np.degrees(turned.trajectory.pose[late, 2]) - 30.0)) < 0.5
     # on the square within a few centimetres (sharp corners: the robot rounds them slightly)
     assert np.max(square_distance(pose[:, :2], 2.0)) < 0.05
     # the motor limits hold at every step, and max_accel slews: |delta omega| <= 60 dt

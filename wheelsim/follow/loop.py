@@ -95,8 +95,9 @@ class FollowResult:
 
 
 def default_lookahead(robot: Robot, speed: float) -> float:
-    """Twice the robot's characteristic length, and at least one second of travel at the speed... capped
-    below by 0.2 m: long enough to be smooth, short enough to keep to the path."""
+    """The default lookahead, m: twice the robot's characteristic length, or one second of travel
+    at the speed (up to four lengths) if that is longer, and at least 0.2 m: long enough to be
+    smooth, short enough to keep to the path."""
     kin = Kinematics.of(robot)
     return max(0.2, 2.0 * kin.length, min(speed * 1.0, 4.0 * kin.length))
 
@@ -154,14 +155,14 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
                               "pursuit cannot steer it", source="controller")
     forward = np.array([1.0, 0.0, 0.0])
     k_lo, k_hi = curvature_limits(ts, forward) if len(ts.G) else (-math.inf, math.inf)
-    min_radius = 1.0 / max(-1.0 / k_lo if k_lo < 0 else 0.0, 1.0 / k_hi if k_hi > 0 else 0.0, 1e-300) \
-        if math.isfinite(k_lo) or math.isfinite(k_hi) else 0.0
+    # the larger of the left and right minimum radii (equal for a symmetric car)
     min_radius = max(1.0 / k_hi if math.isfinite(k_hi) else 0.0, -1.0 / k_lo if math.isfinite(k_lo) else 0.0)
     if kind == "pure-pursuit" and min_radius > 0:
         need, where = path.tightest_turn(L)
         if need < min_radius * (1 - 1e-6):
             raise KinematicsError(
-                f"robot {robot.name!r} cannot follow {path.source}: near ({round(where[0], 6) + 0.0:.3g}, {round(where[1], 6) + 0.0:.3g}) m the path "
+                f"robot {robot.name!r} cannot follow {path.source}: near ({round(where[0], 6) + 0.0:.3g}, "
+                f"{round(where[1], 6) + 0.0:.3g}) m the path "
                 f"turns with a radius of {need:.3g} m at lookahead {L:.3g} m, tighter than its minimum turning radius "
                 f"{min_radius:.3g} m (set by max_steer)", source="path",
                 hint=f"a smoother path, or a longer --lookahead (a right-angle corner needs at least "
@@ -365,9 +366,8 @@ def _nearest(path: Path, x: float, y: float, prog: float, L: float) -> tuple[flo
     jumping the robot to the other loop.
     """
     s = path.s
-    i0 = max(int(np.searchsorted(s, prog - L, side="right")) - 1, 0)
-    i1 = min(int(np.searchsorted(s, prog + 2 * L + 1e-9, side="right")), len(s) - 1)
-    i1 = max(i1, i0 + 1)
+    i0 = path.segment(prog - L)
+    i1 = max(min(path.segment(prog + 2 * L + 1e-9) + 1, len(s) - 1), i0 + 1)
     a = path.xy[i0:i1]
     d = path.xy[i0 + 1:i1 + 1] - a
     seg2 = np.einsum("ij,ij->i", d, d)

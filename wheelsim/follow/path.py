@@ -8,6 +8,8 @@ Errors are :class:`~wheelsim.errors.PathFileError` naming the file, line and fie
 
 from __future__ import annotations
 
+import bisect
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -22,7 +24,7 @@ MAX_POINTS = 1_000_000
 """Most points a path may have."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Path:
     """A polyline in the ground frame.
 
@@ -46,24 +48,37 @@ class Path:
     def closed(self) -> bool:
         return bool(np.hypot(*(self.xy[-1] - self.xy[0])) < 1e-9 * max(1.0, self.length))
 
-    def at(self, s: float) -> tuple[np.ndarray, float | None]:
-        """The point (2,) at arclength s (clamped to the path) and the heading there, rad (or None)."""
+    def segment(self, s: float) -> int:
+        """Index i of the segment [s_i, s_i+1] holding arclength s (clamped to the path)."""
+        # bisect on a list: a control step calls this a few times, and numpy's per-call
+        # overhead would be most of its cost
+        i = bisect.bisect_right(self._s_list, s) - 1
+        return min(max(i, 0), len(self._s_list) - 2)
+
+    @functools.cached_property
+    def _s_list(self) -> list[float]:
+        return [float(x) for x in self.s]
+
+    def at(self, s: float) -> tuple[tuple[float, float], float | None]:
+        """The point (x, y) at arclength s (clamped to the path) and the heading there, rad (or None)."""
         s = min(max(s, 0.0), self.length)
-        i = int(np.searchsorted(self.s, s, side="right")) - 1
-        i = min(max(i, 0), len(self.s) - 2)
-        span = self.s[i + 1] - self.s[i]
-        f = (s - self.s[i]) / span if span > 0 else 0.0
-        p = self.xy[i] + f * (self.xy[i + 1] - self.xy[i])
+        i = self.segment(s)
+        s0, s1 = self._s_list[i], self._s_list[i + 1]
+        f = (s - s0) / (s1 - s0) if s1 > s0 else 0.0
+        (x0, y0), (x1, y1) = self._xy_list[i], self._xy_list[i + 1]
         psi = None if self.psi is None else float(self.psi[i] + f * (self.psi[i + 1] - self.psi[i]))
-        return p, psi
+        return (x0 + f * (x1 - x0), y0 + f * (y1 - y0)), psi
+
+    @functools.cached_property
+    def _xy_list(self) -> list[tuple[float, float]]:
+        return [(float(x), float(y)) for x, y in self.xy]
 
     def tangent(self, s: float) -> tuple[float, float]:
         """Unit direction (2,) of the segment at arclength s."""
-        i = int(np.searchsorted(self.s, min(max(s, 0.0), self.length), side="right")) - 1
-        i = min(max(i, 0), len(self.s) - 2)
-        d = self.xy[i + 1] - self.xy[i]
-        n = math.hypot(float(d[0]), float(d[1]))
-        return float(d[0]) / n, float(d[1]) / n
+        i = self.segment(min(max(s, 0.0), self.length))
+        (x0, y0), (x1, y1) = self._xy_list[i], self._xy_list[i + 1]
+        n = math.hypot(x1 - x0, y1 - y0)
+        return (x1 - x0) / n, (y1 - y0) / n
 
     def tightest_turn(self, lookahead: float) -> tuple[float, np.ndarray]:
         """The smallest radius (m) of the circle through path points at s - L, s, s + L, and where.
@@ -75,9 +90,9 @@ class Path:
         if self.length <= 2 * lookahead:
             return math.inf, self.xy[0]
         s = np.arange(lookahead, self.length - lookahead, lookahead / 10.0)
-        a = np.array([self.at(x - lookahead)[0] for x in s])
-        b = np.array([self.at(x)[0] for x in s])
-        c = np.array([self.at(x + lookahead)[0] for x in s])
+        a = np.array([self.at(float(x) - lookahead)[0] for x in s])
+        b = np.array([self.at(float(x))[0] for x in s])
+        c = np.array([self.at(float(x) + lookahead)[0] for x in s])
         ab, bc, ca = (np.linalg.norm(p - q, axis=1) for p, q in ((a, b), (b, c), (c, a)))
         cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
         with np.errstate(divide="ignore", invalid="ignore"):
