@@ -298,6 +298,7 @@ def summary_text(traj: Trajectory, files: dict[str, str | None]) -> str:
 def run_warnings(kin: Kinematics, traj: Trajectory) -> list[str]:
     """What the user should know about this run: the layout's faults, fighting wheels, skids."""
     out = report.warnings(kin, analyze(kin), lateral_by_design=True)
+    out += [f"motor limits: {note}" for note in traj.limit_notes]
     if traj.slip is not None and traj.slip.size:
         worst = np.max(np.abs(traj.slip), axis=0)
         if worst.max() > SLIP_WARN:

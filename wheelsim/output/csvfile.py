@@ -67,6 +67,8 @@ def csv_rows(count: int, every: int) -> np.ndarray:
 
 def _csv_blocks(traj: Trajectory, rows: np.ndarray, extra: list[np.ndarray] | None = None) -> Iterator[tuple[int, bytes]]:
     parts = [traj.t[:, None], traj.pose, traj.twist, traj.omega]
+    if traj.command is not None:
+        parts.append(traj.command)
     if traj.slip is not None:
         parts.append(traj.slip)
     if traj.side_slip is not None:
@@ -200,13 +202,14 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
     return Trajectory(robot, tuple(groups["omega_"]), data[:, 0].copy(), data[:, 1:4].copy(), data[:, 4:7].copy(),
                       arrays["omega_"] if arrays["omega_"] is not None else np.empty((len(data), 0)),
                       arrays["slip_"], tuple(groups["side_slip_"]), arrays["side_slip_"],
-                      tuple(groups["steer_"]), arrays["steer_"], tuple(groups["swivel_"]), arrays["swivel_"])
+                      tuple(groups["steer_"]), arrays["steer_"], tuple(groups["swivel_"]), arrays["swivel_"],
+                      command=arrays["cmd_"])
 
 
 EXTRA_COLUMNS = ("ref_x", "ref_y", "ref_psi", "cross_track")
 """Trailing columns ``wheelsim follow`` adds (m, m, rad, m); read_csv skips them."""
 
-_GROUPS = ("omega_", "slip_", "side_slip_", "steer_", "swivel_")
+_GROUPS = ("omega_", "cmd_", "slip_", "side_slip_", "steer_", "swivel_")
 """Column groups after t,x,y,psi,u,v,r, in the order write_csv puts them."""
 
 
@@ -236,7 +239,9 @@ def _parse_header(header: list[str], source: str) -> dict[str, list[str]]:
         groups[prefix] = names
     if rest:
         raise TrajectoryFileError(f"unexpected column {rest[0]!r}", source=source, line=1,
-                            hint="columns: t,x,y,psi,u,v,r,omega_*,slip_*,side_slip_*,steer_*,swivel_*")
+                            hint="columns: t,x,y,psi,u,v,r,omega_*,cmd_*,slip_*,side_slip_*,steer_*,swivel_*")
+    if groups["cmd_"] and groups["cmd_"] != groups["omega_"]:
+        raise TrajectoryFileError("cmd_ columns must name the omega_ wheels in the same order", source=source, line=1)
     if groups["slip_"] and groups["slip_"] != groups["omega_"]:
         raise TrajectoryFileError("slip_ columns must name the omega_ wheels in the same order", source=source, line=1)
     return groups

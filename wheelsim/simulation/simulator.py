@@ -24,11 +24,13 @@ from ..errors import OptionError, WheelsimError
 from ..kinematics.castor import castor_swivel
 from ..kinematics.drive import Drive
 from ..kinematics.jacobian import ROWS_PER_BLOCK, Kinematics, analyze, apply
+from ..kinematics.limits import Limits
 from ..model.batch import RobotBatch
 from ..model.robot import Robot
 from ..model.robotfile import load_robot
 from .inputs import Input, Twists, WheelSpeeds
 from .integrate import METHODS, arc, integrate, integrate_constant
+from .limiting import limit_commands
 from .plan import Plan, extend, make_plan, resolve
 from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
 from .timegrid import DEFAULT_DURATION, check_dt, grid_times, step_count
@@ -192,7 +194,57 @@ def _simulate_one(rob: Robot, inp: Input, duration: float | None, dt: float, eta
     drive = Drive(rob) if rob.arrays().steered.any() else None
     plan, kin = make_plan(inp, kin, dt, _steps_of(inp, duration, dt), float(eta0[2]), drive)
     total = _total(inp, plan, duration, dt)
-    return _run(rob, kin, plan, total, dt, eta0, integrator, drive)
+    lim = Limits.of(rob)
+    command: np.ndarray | None = None
+    notes: tuple[str, ...] = ()
+    if lim.any:  # the one place motor limits meet the commands: after the plan, before integration
+        plan, command, notes = _limit_plan(plan, inp, kin, drive, lim, dt)
+    traj = _run(rob, kin, plan, total, dt, eta0, integrator, drive)
+    if command is None:
+        return traj
+    rows = np.broadcast_to(command, traj.omega.shape) if command.ndim == 1 else \
+        command if plan.mode == "linear" else extend(command)
+    return dataclasses.replace(traj, command=np.ascontiguousarray(rows), limit_notes=notes)
+
+
+def _twist_rows(inp: Input, dt: float, rows: int) -> np.ndarray | bool:
+    """Which plan rows came from twists (desaturated as a whole) rather than wheel speeds (clipped)."""
+    if isinstance(inp, Twists):
+        return True
+    if not isinstance(inp, SegmentSchedule):
+        return False
+    mask = np.concatenate([np.full(round(seg.duration / dt), seg.twist is not None) for seg in inp.segments])
+    return mask[:rows]
+
+
+def _limit_plan(plan: Plan, inp: Input, kin: Kinematics, drive: Drive | None, lim: Limits, dt: float
+                ) -> tuple[Plan, np.ndarray | None, tuple[str, ...]]:
+    """The plan after the motor limits, the commanded wheel speeds (None if nothing changed) and notes."""
+    constant = plan.mode == "constant"
+    # a constant input stays one row unless something ramps (acceleration, steering rate)
+    ramps = lim.accel_limited or (plan.steer is not None and bool(np.isfinite(lim.max_steer_rate).any()))
+    if constant:
+        reps = plan.steps if ramps else 1
+        omega = np.broadcast_to(plan.omega, (reps, len(plan.omega)))
+        twist = np.broadcast_to(plan.twist, (reps, 3))
+        steer = None if plan.steer is None else np.broadcast_to(plan.steer, (reps, len(plan.steer)))
+    else:
+        omega, twist, steer = plan.omega, plan.twist, plan.steer
+
+    def forward(w: np.ndarray, s: np.ndarray | None) -> np.ndarray:
+        if drive is None or s is None:
+            return w @ kin.W.T
+        return drive.twist_of(w, s)
+
+    res = limit_commands(omega, twist, _twist_rows(inp, dt, len(omega)), lim, dt, forward, steer,
+                         None if drive is None else drive.rest, repeat=plan.steps if constant and not ramps else 1)
+    if res is None:
+        return plan, None, ()
+    if constant and not ramps:
+        out = Plan(res.omega[0], res.twist[0], plan.steps, "constant", None if res.steer is None else res.steer[0])
+        return out, res.command[0], res.notes
+    mode = "hold" if constant else plan.mode
+    return Plan(res.omega, res.twist, plan.steps, mode, res.steer), res.command, res.notes
 
 
 def _run(rob: Robot, kin: Kinematics, plan: Plan, total: float, dt: float, eta0: np.ndarray,
@@ -310,6 +362,28 @@ def _simulate_batch(batch: RobotBatch, inp: Input, duration: float | None, dt: f
             omega = kin.inverse(twist)
         except WheelsimError as exc:
             raise exc.where("twist") from None
+    lim = Limits.of(batch.robot)
+    command: np.ndarray | None = None
+    notes: tuple[str, ...] = ()
+    constant_total = None
+    if lim.any:  # as _simulate_one: the motor limits between the commands and the integration
+        ramps = lim.accel_limited
+        rows = omega[:, None, :] if omega.ndim == 2 else omega
+        zrows = twist[:, None, :] if twist.ndim == 2 else twist
+        n_const = int(steps) if steps is not None else step_count(DEFAULT_DURATION, dt)
+        if omega.ndim == 2 and ramps:
+            rows = np.broadcast_to(rows, (size, n_const, n))
+            zrows = np.broadcast_to(zrows, (size, n_const, 3))
+        res = limit_commands(rows, zrows, isinstance(inp_w, Twists), lim, dt, lambda w, _s: apply(kin.W, w),
+                             repeat=n_const if omega.ndim == 2 and not ramps else 1)
+        if res is not None:
+            notes = res.notes
+            if omega.ndim == 2 and not ramps:
+                omega, twist, command = res.omega[:, 0], res.twist[:, 0], res.command[:, 0]
+            else:
+                if omega.ndim == 2:
+                    constant_total = DEFAULT_DURATION if duration is None else float(duration)
+                omega, twist, command = res.omega, res.twist, res.command
     method = integrator or ("rk4" if linear else "exact")
     if omega.ndim == 2:  # constant inputs
         n_steps = int(steps) if steps is not None else step_count(DEFAULT_DURATION, dt)
@@ -323,13 +397,18 @@ def _simulate_batch(batch: RobotBatch, inp: Input, duration: float | None, dt: f
         if duration is not None and step_count(duration, dt) != n_steps:
             raise OptionError(f"{n_steps} rows of per-step inputs at dt {dt:g} s last {n_steps * dt:g} s, "
                               f"not duration {duration:g} s", source="duration", hint="omit duration, or give one row per step")
-        total = float(duration) if duration is not None else \
+        total = float(duration) if duration is not None else constant_total if constant_total is not None else \
             inp.duration if isinstance(inp, (SegmentSchedule, TableSchedule)) else n_steps * dt
         t = grid_times(n_steps, total)
         pose = integrate(twist, dt, eta0, method, interp="linear" if linear else "hold")
         omega_rows = omega if linear else _extend_batch(omega)
         twist_rows = twist if linear else _extend_batch(twist)
-    return _trajectory(batch.robot.name, kin, t, pose, twist_rows, omega_rows, method, "linear" if linear else "hold")
+    traj = _trajectory(batch.robot.name, kin, t, pose, twist_rows, omega_rows, method, "linear" if linear else "hold")
+    if command is None:
+        return traj
+    rows_cmd = np.broadcast_to(command[:, None, :], omega_rows.shape) if command.ndim == 2 else \
+        command if linear else _extend_batch(command)
+    return dataclasses.replace(traj, command=np.ascontiguousarray(rows_cmd), limit_notes=notes)
 
 
 def _extend_batch(rows: np.ndarray) -> np.ndarray:

@@ -56,6 +56,10 @@ class Trajectory:
     swivel: np.ndarray | None = None
     integrator: str = "exact"
     interp: str = "hold"
+    command: np.ndarray | None = None
+    """(N+1, n) wheel speeds commanded before the motor limits (rad/s), when the limits changed the run."""
+    limit_notes: tuple[str, ...] = ()
+    """What the motor limits changed in this run, one sentence each (empty when nothing)."""
 
     @property
     def batch_size(self) -> int | None:
@@ -73,7 +77,7 @@ class Trajectory:
 
         return replace(self, pose=np.ascontiguousarray(self.pose[i]), twist=np.ascontiguousarray(self.twist[i]),
                        omega=np.ascontiguousarray(self.omega[i]), slip=pick(self.slip), side_slip=pick(self.side_slip),
-                       steer=pick(self.steer), swivel=pick(self.swivel))
+                       steer=pick(self.steer), swivel=pick(self.swivel), command=pick(self.command))
 
     @property
     def steps(self) -> int:
@@ -116,9 +120,11 @@ class Trajectory:
         return worst
 
     def columns(self) -> list[str]:
-        """CSV header: t,x,y,psi,u,v,r,omega_<wheel>...,slip_<wheel>...,side_slip_<wheel>...,
+        """CSV header: t,x,y,psi,u,v,r,omega_<wheel>...,[cmd_<wheel>...,]slip_<wheel>...,side_slip_<wheel>...,
         steer_<wheel>...,swivel_<castor>... (angles in radians, like psi)."""
         cols = list(BASE_COLUMNS) + [f"omega_{w}" for w in self.wheels]
+        if self.command is not None:
+            cols += [f"cmd_{w}" for w in self.wheels]
         if self.slip is not None:
             cols += [f"slip_{w}" for w in self.wheels]
         if self.side_slip is not None:
