@@ -114,7 +114,7 @@
 - {id: every-zero, args: [run, "{robots}/mecanum.yaml", --omega, "1.5,-1.5,1.5,-1.5", --every, "0", --out, "{out}"], code: 1, expect: ["--every", "at least 1"]}
 - {id: omega-nan, args: [run, "{robots}/mecanum.yaml", --omega, "nan,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "finite"]}
 - {id: omega-empty, args: [run, "{robots}/mecanum.yaml", --omega, "", --out, "{out}"], code: 1, expect: ["--omega"]}
-- {id: omega-overflows-pose, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1e308,-1e308,1e308", --out, "{out}"], code: 1, expect: ["--omega"]}
+- {id: omega-overflows-pose, args: [run, "{bad}/valid/no_limits_mecanum.yaml", --omega, "1e308,1e308,-1e308,1e308", --out, "{out}"], code: 1, expect: ["--omega"]}
 - {id: run-twist-count, args: [run, "{robots}/mecanum.yaml", --twist, "0.1,0", --out, "{out}"], code: 1, expect: ["--twist", "3"]}
 - {id: run-twist-impossible, args: [run, "{robots}/differential.yaml", --twist, "0,0.3,0", --out, "{out}"], code: 1, expect: ["--twist", "lateral v"]}
 - {id: initial-count, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --initial, "1,2", --out, "{out}"], code: 1, expect: ["--initial", "3"]}
