@@ -4,6 +4,7 @@ noise added to the poses, within two standard errors; it refuses what a log cann
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -92,11 +93,16 @@ def test_refuses_what_the_log_cannot_separate(tmp_path: Path, capsys: pytest.Cap
     # twist's changes mean(e_i v_i) and sum(e_i (dx_i v_iy - dy_i v_ix)) vanish for that pattern
     (tmp_path / "s.yaml").write_text("segments:\n  - {duration: 2, twist: [0.3, 0, 0.5]}\n"
                                      "  - {duration: 2, twist: [0, 0.3, -0.4]}\n")
-    code, _, err = run_main(["run", str(ROBOTS / "swerve.yaml"), "--schedule", str(tmp_path / "s.yaml"),
+    # ideal modules: robots/swerve.yaml's max_accel and max_steer_rate make its modules lag the
+    # twist for a step at each change, and the skid that lag causes would tell the radii apart
+    ideal = tmp_path / "swerve.yaml"
+    ideal.write_text(re.sub(r", max_speed: [^,}]+|, max_accel: [^,}]+|, max_steer_rate: [^,}]+", "",
+                            (ROBOTS / "swerve.yaml").read_text()))
+    code, _, err = run_main(["run", str(ideal), "--schedule", str(tmp_path / "s.yaml"),
                              "--dt", "0.05", "--out", str(tmp_path), "--no-png", "--no-gif",
                              "--csv", str(tmp_path / "s.csv")], capsys)
     assert code == 0, err
-    code, out, err = run_main(["calibrate", str(ROBOTS / "swerve.yaml"), "--log", str(tmp_path / "s.csv"),
+    code, out, err = run_main(["calibrate", str(ideal), "--log", str(tmp_path / "s.csv"),
                                "--fit", "a"], capsys)
     assert_refused(code, out, err, "--fit", "cannot separate", "a.front_left", "a.front_right", "a.rear_left",
                    "a.rear_right")
