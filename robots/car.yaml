@@ -8,13 +8,13 @@
 # Wheel order: rear_left, rear_right (driven: the --omega values), front_left, front_right.
 # Units: metres, angles in degrees.
 # Limits: rear motor 3000 rpm through 10:1 = 300 rpm = 31.4 rad/s at the wheels (1.57 m/s);
-# a hobby steering servo turns the front wheels at most 40 degrees either way (minimum turning
-# radius 0.3 / tan 40 deg + 0.1 = 0.46 m) at 300 deg/s (0.2 s per 60 degrees).
+# its steering turns the front wheels at most 40 degrees either way (minimum turning radius
+# 0.3 / tan 40 deg + 0.1 = 0.46 m). No max_steer_rate: the schedules here steer at once.
 name: car
 description: Ackermann car-like robot, wheelbase 0.3 m, track 0.2 m, rear-wheel drive
 body: {length: 0.45, width: 0.26, dx: 0.15}   # centred between the axles
 wheels:
   - {name: rear_left,   type: fixed,   a: 0.05, dx: 0.0, dy: 0.1, max_speed: 31.4}
   - {name: rear_right,  type: fixed,   a: 0.05, dx: 0.0, dy: -0.1, max_speed: 31.4}
-  - {name: front_left,  type: steered, driven: false, a: 0.05, dx: 0.3, dy: 0.1, max_steer: 40, max_steer_rate: 300}
-  - {name: front_right, type: steered, driven: false, a: 0.05, dx: 0.3, dy: -0.1, max_steer: 40, max_steer_rate: 300}
+  - {name: front_left,  type: steered, driven: false, a: 0.05, dx: 0.3, dy: 0.1, max_steer: 40}
+  - {name: front_right, type: steered, driven: false, a: 0.05, dx: 0.3, dy: -0.1, max_steer: 40}

@@ -26,7 +26,8 @@ def test_inverse_steering_angles_are_radians_whatever_the_file_unit(tmp_path: Pa
     for name, angle in expected.items():
         assert abs(deg["steer"][name] - angle) < 1e-12
     rad_file = tmp_path / "car_rad.yaml"
-    rad_file.write_text((ROBOTS / "car.yaml").read_text().replace("name: car\n", "name: car\nangle_unit: rad\n"))
+    rad_file.write_text((ROBOTS / "car.yaml").read_text().replace("name: car\n", "name: car\nangle_unit: rad\n")
+                        .replace("max_steer: 40", f"max_steer: {math.radians(40)!r}"))
     rad = _json("inverse", str(rad_file), "--twist", "1,0,2")
     assert rad["steer"] == deg["steer"]
     text = wheelsim("inverse", str(ROBOTS / "car.yaml"), "--twist", "1,0,2").stdout
