@@ -179,4 +179,4 @@
 - {id: schedule-empty-says-schedule, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "a schedule is a list of segments"]}
 - {id: robot-is-a-fifo, args: [info, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
 - {id: schedule-is-a-fifo, args: [run, "{robots}/mecanum.yaml", --schedule, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file"], make: fifo}
-- {id: omega-overflows-heading, args: [run, "{robots}/mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"]}
+- {id: omega-overflows-heading, args: [run, "{bad}/valid/no_limits_mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"]}
