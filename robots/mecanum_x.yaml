@@ -9,12 +9,12 @@
 # Units: metres, angles in degrees.
 # Motor limits: the youBot's wheel drives are about 4,400 rpm motors through 26:1 gearboxes,
 # about 169 rpm = 17.7 rad/s at the wheel (0.84 m/s at the rim; KUKA specifies 0.8 m/s for the
-# base); max_accel 30 rad/s^2 (1.4 m/s^2 at the rim: full speed in 0.6 s, within traction).
+# base).
 name: mecanum_x
 description: standard X-layout mecanum, youBot dimensions (a = 0.0475 m, l = 0.235 m, w = 0.15 m)
 body: {length: 0.58, width: 0.38}
 wheels:
-  - {name: front_left,  a: 0.0475, theta: 0, dx: 0.235,  dy: 0.15,  phi: -45, max_speed: 17.7, max_accel: 30}
-  - {name: front_right, a: 0.0475, theta: 0, dx: 0.235,  dy: -0.15, phi: 45, max_speed: 17.7, max_accel: 30}
-  - {name: rear_left,   a: 0.0475, theta: 0, dx: -0.235, dy: 0.15,  phi: 45, max_speed: 17.7, max_accel: 30}
-  - {name: rear_right,  a: 0.0475, theta: 0, dx: -0.235, dy: -0.15, phi: -45, max_speed: 17.7, max_accel: 30}
+  - {name: front_left,  a: 0.0475, theta: 0, dx: 0.235,  dy: 0.15,  phi: -45, max_speed: 17.7}
+  - {name: front_right, a: 0.0475, theta: 0, dx: 0.235,  dy: -0.15, phi: 45, max_speed: 17.7}
+  - {name: rear_left,   a: 0.0475, theta: 0, dx: -0.235, dy: 0.15,  phi: 45, max_speed: 17.7}
+  - {name: rear_right,  a: 0.0475, theta: 0, dx: -0.235, dy: -0.15, phi: -45, max_speed: 17.7}
