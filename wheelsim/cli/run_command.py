@@ -225,7 +225,9 @@ def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
     """A wheel speed so high it was probably given in rpm (or deg/s) instead of rad/s."""
     if not traj.omega.size:
         return []
-    worst = np.max(np.abs(traj.omega), axis=0)
+    # the speeds as given: motor limits may have clipped what the wheels turned
+    given = traj.omega if traj.command is None else traj.command
+    worst = np.max(np.abs(given), axis=0)
     i = int(np.argmax(worst))
     top = float(worst[i])
     if top <= FAST_WHEEL:
