@@ -20,6 +20,7 @@ from ..errors import OptionError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
+from ..output.budget import check_run, parse_size, run_columns
 from ..output.outputset import OutputSet
 from ..simulation.timegrid import DEFAULT_DURATION
 from . import app, progress, report
@@ -90,6 +91,9 @@ def run(
     speed: Annotated[float | None, typer.Option(
         "--speed", metavar="X", help="GIF plays X times faster than real time (its clock shows simulated time) "
                                      "[default: 1, or faster for runs over 60 s, saying so].", show_default=False)] = None,
+    max_memory: Annotated[str | None, typer.Option(
+        "--max-memory", metavar="SIZE", help="Refuse a run estimated to need more memory than this, e.g. 2G "
+                                             "[default: what the machine has available].", show_default=False)] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of text.")] = False,
 ) -> None:
     """Simulate a robot from wheel speeds, a twist or a schedule; write CSV, PNG and GIF.
@@ -126,6 +130,12 @@ def run(
                            None if no_gif else gif or "", fps, max_frames, every=every, speed=speed, html=html)
     outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "schedule": schedule})
     check_picture_paths(outputs)
+    steps = _planned_steps(duration, dt, schedule, interp)
+    if steps is not None:  # else simulate() refuses the grid itself, in its own words
+        check_run(steps, run_columns((w.type.value, w.driven) for w in rob.wheels), wheels=len(rob.wheels),
+                  pictures=not (no_png and no_gif) or html is not None,
+                  available=None if max_memory is None else parse_size(max_memory),
+                  source="--duration")
     with progress.phase("simulating"):
         traj = simulate(rob, omega=omega_v, twist=twist_v, schedule=schedule, duration=duration, dt=dt,
                         initial=pose0, integrator=integrator, interp=interp, steer=steer_v)
@@ -145,6 +155,22 @@ def run(
         warn(f"{robot}: {text}")
     for text in speed_warnings(rob, traj, source):
         warn(text)
+
+
+def _planned_steps(duration: float | None, dt: float, schedule: str | None, interp: str | None) -> int | None:
+    """The run's step count, known before simulating, or None if the inputs do not give one
+    (a bad dt, a broken schedule: simulate() then says what is wrong)."""
+    from ..errors import WheelsimError
+    from ..simulation.timegrid import DEFAULT_DURATION, step_count
+
+    try:
+        if duration is None and schedule is not None:
+            from ..simulation.schedule_files import load_schedule
+
+            duration = load_schedule(schedule, interp).duration
+        return step_count(DEFAULT_DURATION if duration is None else duration, dt)
+    except WheelsimError:
+        return None
 
 
 def _looks_like_radians(psi_deg: float) -> bool:

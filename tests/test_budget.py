@@ -1,0 +1,67 @@
+"""The memory budget of a run (issue 10, part 2): known before work, refused with what fits."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tests.cli_helpers import ROBOTS
+from tests.test_bad_inputs import run_main
+from wheelsim.errors import OptionError
+from wheelsim.output import budget
+
+
+def test_estimate_is_linear_in_steps_columns_and_batch() -> None:
+    one = budget.run_bytes(1_000_000, 15, pictures=False) - budget.BASE_BYTES
+    assert one == 1_000_001 * 15 * budget.SIM_BYTES_PER_VALUE
+    assert budget.run_bytes(1_000_000, 15, batch=3, pictures=False) - budget.BASE_BYTES == 3 * one
+    assert budget.run_bytes(1_000_000, 15, pictures=True) > budget.run_bytes(1_000_000, 15, pictures=False)
+
+
+def test_columns_of_the_mecanum_and_a_64_wheel_robot() -> None:
+    assert budget.run_columns([("roller", True)] * 4) == 15  # t..r, 4 omega_, 4 slip_
+    assert budget.run_columns([("roller", True)] * 64) == 135
+    assert budget.run_columns([("steered", True), ("castor", False)]) == 7 + 2 + 2 + 1
+
+
+def test_refused_with_the_steps_that_fit() -> None:
+    have = 1 << 30
+    fit = budget.steps_that_fit(have, 15, pictures=False)
+    assert budget.run_bytes(fit, 15, pictures=False) <= have < budget.run_bytes(fit + 1, 15, pictures=False)
+    budget.check_run(fit, 15, pictures=False, available=have)
+    with pytest.raises(OptionError) as info:
+        budget.check_run(fit + 1, 15, pictures=False, available=have)
+    assert f"at most {fit:,} steps fit" in str(info.value) and "1 GiB is available" in str(info.value)
+
+
+def test_step_limit_scales_with_the_wheel_count() -> None:
+    assert budget.step_limit(15) == 50_000_000
+    assert budget.step_limit(135) == 750_000_000 // 135
+    with pytest.raises(OptionError, match="more than the 5,555,555 steps allowed"):
+        budget.check_run(50_000_000, 135, available=1 << 50)
+
+
+def test_meminfo_is_read(tmp_path: Path) -> None:
+    fake = tmp_path / "meminfo"
+    fake.write_text("MemTotal:       24000000 kB\nMemFree:  100 kB\nMemAvailable:   2000000 kB\n")
+    assert budget.available_memory(str(fake)) == 2_000_000 * 1024
+    assert budget.available_memory(str(tmp_path / "none")) is None
+
+
+@pytest.mark.parametrize("text,size", [("2G", 2 << 30), ("512M", 512 << 20), ("1.5GiB", 3 << 29), ("1000", 1000)])
+def test_sizes(text: str, size: int) -> None:
+    assert budget.parse_size(text) == size
+
+
+def test_run_refuses_before_any_work(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    args = ["run", str(ROBOTS / "mecanum.yaml"), "--omega", "1,1,1,1", "--duration", "600", "--dt", "0.001",
+            "--out", str(out)]
+    code, stdout, err = run_main(args + ["--max-memory", "256M"], capsys)
+    assert code == 1 and stdout == "", err
+    assert "600,000 steps of 15 columns with pictures need about" in err and "256 MiB is available" in err, err
+    assert not out.exists() or not list(out.iterdir())
+    code, _, err = run_main(["run", str(ROBOTS / "mecanum.yaml"), "--omega", "1,1,1,1", "--duration", "1",
+                             "--out", str(out), "--max-memory", "1G", "--no-png", "--no-gif"], capsys)
+    assert code == 0, err
