@@ -44,6 +44,7 @@ bench: $(READY)
 	$(BIN)/python bench/bench_startup.py
 	$(BIN)/python bench/bench_integrate.py
 	$(BIN)/python bench/bench_pictures.py
+	$(BIN)/python bench/bench_outputs.py
 	$(BIN)/python bench/bench_odometry.py
 	$(BIN)/python bench/bench_limits.py
 
