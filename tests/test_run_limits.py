@@ -11,11 +11,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 import wheelsim
+from tests.cli_helpers import wheelsim as cli
 from wheelsim.model.robotfile import parse_robot
 from wheelsim.output.csvfile import read_csv
-
-from tests.cli_helpers import wheelsim as cli
 
 A, D = 0.1, 0.2  # wheel radius, half track (m)
 
