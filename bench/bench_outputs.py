@@ -101,8 +101,8 @@ def run_costs(quick: bool) -> None:
 
 def main() -> None:
     quick = "--quick" in sys.argv
+    run_costs(quick)  # first: a child's ru_maxrss counts the parent's pages it was forked with
     csv_speed(quick)
-    run_costs(quick)
 
 
 if __name__ == "__main__":
