@@ -243,10 +243,14 @@ def apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
     size = A.shape[0]
     if x.ndim < 2 or x.shape[0] != size:
         raise KinematicsError(f"a batch of {size} needs values of shape ({size}, ..., {c}), got {x.shape}")
-    if x.strides[0] == 0:  # the same rows for every member: one (m, c) @ (c, B r) product
+    if x.strides[0] == 0:  # the same rows for every member: one product with a block of members' matrices
         rows = x[0].reshape(-1, c)
-        y = _rows_times(rows, np.ascontiguousarray(A.reshape(size * r, c).T))       # (m, B r)
-        out = np.ascontiguousarray(y.reshape(len(rows), size, r).transpose(1, 0, 2))
+        out = np.empty((size, len(rows), r))
+        step = max(1, ROWS_PER_BLOCK // max(len(rows), 1))   # members per block: results stay in cache
+        for b0 in range(0, size, step):
+            b1 = min(b0 + step, size)
+            y = rows @ np.ascontiguousarray(A[b0:b1].reshape((b1 - b0) * r, c).T)     # (m, members r)
+            out[b0:b1] = y.reshape(len(rows), b1 - b0, r).transpose(1, 0, 2)
         return out.reshape((size,) + x.shape[1:-1] + (r,))
     flat = x.reshape(size, -1, c)
     return np.matmul(flat, np.swapaxes(A, -1, -2)).reshape(x.shape[:-1] + (r,))

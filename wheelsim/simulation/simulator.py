@@ -282,7 +282,11 @@ def _fights(kin: Kinematics) -> bool:
 def _trajectory(name: str, kin: Kinematics, t: np.ndarray, pose: np.ndarray, twist: np.ndarray,
                 omega: np.ndarray, method: str, mode: str) -> Trajectory:
     slip = None
-    if _fights(kin) and kin.batched:
+    if _fights(kin) and kin.batched and omega.strides[0] == 0:
+        # wheel speeds shared by every member, twist = W omega: slip = (I - M W) omega, one product
+        projection = np.eye(len(kin.wheels)) - kin.M @ kin.W
+        slip = apply(projection, omega)
+    elif _fights(kin) and kin.batched:
         slip = np.subtract(omega, apply(kin.M, twist))
     elif _fights(kin):
         # slip = omega - M zeta, block by block into one buffer (no (N+1, n) temporary)
@@ -412,7 +416,12 @@ def _simulate_batch(batch: RobotBatch, inp: Input, duration: float | None, dt: f
 
 
 def _extend_batch(rows: np.ndarray) -> np.ndarray:
-    """(B, N, c) held values -> (B, N+1, c), the last row repeated."""
+    """(B, N, c) held values -> (B, N+1, c), the last row repeated.
+
+    Rows shared by every member (a broadcast view) stay one view of the (N+1, c) rows.
+    """
+    if rows.strides[0] == 0:
+        return np.broadcast_to(extend(rows[0]), (rows.shape[0], rows.shape[1] + 1, rows.shape[2]))
     out = np.empty((rows.shape[0], rows.shape[1] + 1, rows.shape[2]))
     out[:, :-1] = rows
     out[:, -1] = rows[:, -1]
