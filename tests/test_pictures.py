@@ -265,7 +265,7 @@ def test_plot_and_animate_redraw_from_a_csv(tmp_path) -> None:
     csvfile.write_csv(traj, csv)
     done = _cli("plot", str(csv), "--robot", str(robot_file), "--size", "400x240")
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip() == str(tmp_path / "mecanum.png")
+    assert done.stdout.strip() == f"wrote: {tmp_path / 'mecanum.png'}"
     assert Image.open(tmp_path / "mecanum.png").size == (400, 240)
     done = _cli("animate", str(csv), "-r", str(robot_file), "--gif", str(tmp_path / "a.gif"),
                 "--max-frames", "5", "--size", "160x160")

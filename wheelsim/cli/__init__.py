@@ -9,20 +9,60 @@ from __future__ import annotations
 
 import signal
 import sys
+from typing import Annotated, Any
 
 import typer
+import typer.main
+from typer.core import TyperArgument
 
 from ..errors import WheelsimError
 from .common import in_cli_words
 
+
+class _Argument(TyperArgument):
+    """A positional argument shown by what it takes: ``ROBOT.yaml``, not typer's ``{ROBOT}`` and ``<str>``."""
+
+    def _usage_display_name(self) -> str:
+        name = self.display_name_raw if self.required else f"[{self.display_name_raw}]"
+        return name + ("..." if self.nargs != 1 else "")
+
+    def display_type(self, ctx: Any) -> str:
+        return "" if self.metavar else super().display_type(ctx)
+
+
+setattr(typer.main, "TyperArgument", _Argument)  # noqa: B010  (typer builds every argument through this name; mypy sees no such export)
+
 app = typer.Typer(
     name="wheelsim",
     help="Kinematics of wheeled mobile robots: wheel Jacobians, exact pose integration, CSV, PNG and GIF.",
-    add_completion=False,
+    add_completion=True,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+def _version(value: bool) -> None:
+    if value:
+        from .. import __version__
+
+        print(f"wheelsim {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="Print the version and exit.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No 'wrote:' lines, notes or progress; results, "
+                                        "warnings and errors still print.")] = False,
+) -> None:
+    """Kinematics of wheeled mobile robots: wheel Jacobians, exact pose integration, CSV, PNG and GIF.
+
+    Every command takes -h/--help, with an example.
+    """
+    common.QUIET[0] = quiet
 
 from . import (
     bridge_commands,  # noqa: E402,F401  (export, import)
@@ -69,6 +109,7 @@ def main(argv: list[str] | None = None) -> None:
     for sig in INTERRUPTS:
         signal.signal(sig, _interrupted)
     common.WRITTEN.clear()
+    common.QUIET[0] = False
     try:
         app(args=argv, prog_name="wheelsim")
     except WheelsimError as exc:

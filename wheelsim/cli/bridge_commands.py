@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from typing import Annotated, Optional
 
 import typer
@@ -10,7 +11,7 @@ from ..errors import OptionError, WheelsimError
 from ..model.robotfile import load_robot
 from ..output.atomic import atomic_file, check_target
 from . import app
-from .common import echo
+from .common import wrote
 
 EXPORT_TARGETS = ("ros2",)
 
@@ -47,9 +48,10 @@ def export_command(
     if out is None:
         typer.echo(text, nl=False)
         return
+    replaced = [out] if os.path.isfile(out) else []
     with atomic_file(out) as f:
         f.write(text)
-    echo(f"wrote: {out}")
+    wrote([out], replaced)
 
 
 @app.command("import")
@@ -125,6 +127,7 @@ def import_command(
     if out is None:
         typer.echo(document, nl=False)
         return
+    replaced = [out] if os.path.isfile(out) else []
     with atomic_file(out) as f:
         f.write(document)
-    echo(f"wrote: {out}")
+    wrote([out], replaced)

@@ -15,6 +15,8 @@ from ..errors import OptionError, WheelsimError
 
 WRITTEN: list[str] = []
 """Files this command has put in place so far, so an interruption can say what was written."""
+QUIET = [False]
+"""--quiet: no ``wrote:`` lines, notes or progress (results, warnings and errors still print)."""
 
 
 def parse_floats(text: str, option: str, count: int | None = None, what: str = "values") -> np.ndarray:
@@ -45,6 +47,27 @@ def printable(text: str) -> str:
 def echo(text: str = "") -> None:
     """Print to stdout: results only, so output can be piped."""
     print(text)
+
+
+def wrote(paths: Any, replaced: Any = (), to_stderr: bool = False) -> None:
+    """One ``wrote: PATH`` line per file a command put in place, the same from every command.
+
+    A file that was there before says so (``replaced the previous file``), so a run never
+    overwrites another's output silently. ``to_stderr`` keeps stdout pure for ``--json``.
+    Nothing with --quiet.
+    """
+    if QUIET[0]:
+        return
+    old = {str(p) for p in replaced}
+    for path in paths:
+        text = f"wrote: {path}" + (" (replaced the previous file)" if str(path) in old else "")
+        print(text, file=sys.stderr if to_stderr else sys.stdout)
+
+
+def note(text: str) -> None:
+    """An informational line on stderr (``wheelsim: note: ...``); nothing with --quiet."""
+    if not QUIET[0]:
+        print(f"wheelsim: note: {text}", file=sys.stderr)
 
 
 def warn(text: str) -> None:

@@ -24,7 +24,7 @@ OPTION_NAMES = {"speed": "--speed", "lookahead": "--lookahead", "tolerance": "--
 
 @app.command("follow")
 def follow_command(
-    robot: Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/mecanum_x.yaml.",
+    robot: Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/mecanum_x.yaml.",
                                          show_default=False)],
     path: Annotated[str, typer.Option("--path", metavar="FILE", help="Path: CSV x,y[,psi] (psi in rad; a run's CSV "
                                       "works) or YAML waypoints [x, y] / [x, y, psi] (psi in DEGREES).",
@@ -182,5 +182,5 @@ def summary_text(doc: dict[str, Any]) -> str:
     if doc["min_turning_radius"] is not None:
         lines.append(f"turning:      minimum radius {_show(doc['min_turning_radius'], 4)} m (max_steer)")
     written = [p for p in doc["files"].values() if p]
-    lines.append("wrote:        " + (", ".join(written) if written else "nothing"))
+    lines += [f"wrote: {p}" for p in written] or ["wrote:        nothing"]
     return "\n".join(lines)

@@ -18,10 +18,10 @@ from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
-from .common import WRITTEN, echo, echo_json, parse_floats
+from .common import WRITTEN, echo, echo_json, parse_floats, wrote
 from .run_command import plan_outputs, summary_dict, summary_text
 
-RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/differential.yaml.",
+RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/differential.yaml.",
                                          show_default=False)]
 LogOpt = Annotated[str, typer.Option("--log", metavar="FILE", show_default=False,
                                      help="Encoder log CSV: t and per wheel angle_<name> (rad, cumulative), "
@@ -102,12 +102,14 @@ def odometry(
         result["units"] = {**result["units"], "final_error": ["m", "m", "rad"]}  # type: ignore[dict-item]
     if json_out:
         echo_json(result)
+        wrote([p for p in files.values() if p], outs.replaced, to_stderr=True)
         return
     text = summary_text(traj, files)
     if error is not None:
         text += (f"\nvs truth:    final error x = {error[0]:.6g} m, y = {error[1]:.6g} m, "
                  f"psi = {math.degrees(error[2]):.6g} deg")
     echo(text)
+    wrote([p for p in files.values() if p], outs.replaced)
 
 
 ErrorsOpt = Annotated[str, typer.Option("--errors", metavar="FILE", show_default=False,
@@ -215,7 +217,7 @@ def _drift_text(s: dict[str, Any]) -> str:
         "   (first order)",
         f"95% ellipse:  {e['a'] * 1000:.4g} x {e['b'] * 1000:.4g} mm at {math.degrees(e['angle']):.4g} deg"
         f" (predicted {pe['a'] * 1000:.4g} x {pe['b'] * 1000:.4g} mm at {math.degrees(pe['angle']):.4g} deg)",
-        "wrote:        " + ", ".join(s["files"].values()),
+        *[f"wrote: {path}" for path in s["files"].values()],
     ])
 
 
@@ -298,7 +300,7 @@ def umbmark(
     else:
         lines.append("E_d, E_b:     not a differential drive; only the centroids apply")
     if write is not None:
-        lines.append(f"wrote:        {write}")
+        lines.append(f"wrote: {write}")
     echo("\n".join(lines))
 
 
@@ -356,5 +358,5 @@ def calibrate(
     lines += [f"rms residual: before {b[0] * 1000:.4g} mm, {math.degrees(b[1]):.4g} deg; "
               f"after {a[0] * 1000:.4g} mm, {math.degrees(a[1]):.4g} deg"]
     if write is not None:
-        lines.append(f"wrote:        {write}")
+        lines.append(f"wrote: {write}")
     echo("\n".join(lines))

@@ -9,7 +9,6 @@ functions, so other commands never pay for them. :func:`gif_progress` and
 from __future__ import annotations
 
 import os
-import sys
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Annotated, Optional
 
@@ -18,13 +17,13 @@ import typer
 from ..errors import OptionError
 from ..output.outputset import OutputSet
 from . import app, progress
-from .common import WRITTEN, echo, warn
+from .common import WRITTEN, note, warn, wrote
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..pictures.animate import GifInfo
     from ..simulation.trajectory import Trajectory
 
-CsvArg = Annotated[str, typer.Argument(metavar="CSV", help="A run's CSV, as written by 'wheelsim run'.", show_default=False)]
+CsvArg = Annotated[str, typer.Argument(metavar="RUN.csv", help="A run's CSV, as written by 'wheelsim run'.", show_default=False)]
 RobotOpt = Annotated[str, typer.Option("--robot", "-r", metavar="ROBOT",
                                        help="The robot file the run was made with, e.g. robots/mecanum.yaml.",
                                        show_default=False)]
@@ -66,7 +65,7 @@ def fps_warning(fps: float | None, traj: Trajectory) -> None:
 def announce_gif(info: GifInfo) -> None:
     """One stderr line when the GIF has fewer frames than the run has rows, or plays faster than asked (and why)."""
     if info.noteworthy:
-        print(f"wheelsim: note: {info.describe()}", file=sys.stderr)
+        note(info.describe())
 
 
 def _load(csv: str, robot: str):  # type: ignore[no-untyped-def]
@@ -115,10 +114,9 @@ def plot_command(
 
             with progress.phase("HTML"):
                 write_html(traj, bot, outs.temp("html"))
-        WRITTEN.extend(outs.commit().values())
-    echo(path)
-    if html is not None:
-        echo(html)
+        written = outs.commit()
+        WRITTEN.extend(written.values())
+    wrote(list(written.values()), outs.replaced)
 
 
 @app.command("animate")
@@ -159,4 +157,4 @@ def animate_command(
                          progress=gif_progress(), speed=speed)
         WRITTEN.extend(outs.commit().values())
     announce_gif(info)
-    echo(path)
+    wrote([path], outs.replaced)

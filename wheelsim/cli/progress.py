@@ -22,7 +22,11 @@ EVERY = 0.1
 
 
 def enabled(stream: TextIO | None = None) -> bool:
-    """Whether progress is shown: only when stderr is a terminal."""
+    """Whether progress is shown: only when stderr is a terminal, and not with --quiet."""
+    from .common import QUIET
+
+    if QUIET[0]:
+        return False
     stream = sys.stderr if stream is None else stream
     try:
         return stream.isatty()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 from typing import Annotated
 
 import numpy as np
@@ -17,9 +16,9 @@ from ..model.robot import WheelKind
 from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
 from . import app, report
-from .common import WRITTEN, echo, echo_json, parse_floats, warn
+from .common import WRITTEN, echo, echo_json, parse_floats, warn, wrote
 
-RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/mecanum.yaml.", show_default=False)]
+RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/mecanum.yaml.", show_default=False)]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of text.")]
 
 
@@ -157,9 +156,9 @@ def info(
                 from ..pictures.achievable import write_limits_png
 
                 write_limits_png(rob, ts, ext, outs.temp("limits PNG"), length=kin.length)
-            WRITTEN.extend(outs.commit().values())
-        if "limits PNG" in targets:
-            print(f"wheelsim: note: achievable twists drawn to {targets['limits PNG']}", file=sys.stderr)
+            written = outs.commit()
+            WRITTEN.extend(written.values())
+        wrote(list(written.values()), outs.replaced, to_stderr=json_out)
     an = analyze(kin)
     if json_out:
         doc = report.info_dict(rob, kin, an)

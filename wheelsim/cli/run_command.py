@@ -24,7 +24,7 @@ from ..output.budget import check_run, parse_size, run_columns
 from ..output.outputset import OutputSet
 from ..simulation.timegrid import DEFAULT_DURATION
 from . import app, progress, report
-from .common import WRITTEN, echo, echo_json, parse_floats, warn
+from .common import WRITTEN, echo, echo_json, parse_floats, warn, wrote
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
     from ..simulation.trajectory import Trajectory
@@ -45,7 +45,7 @@ class Output:
 
 @app.command()
 def run(
-    robot: Annotated[str, typer.Argument(metavar="ROBOT", help="Robot file (YAML), e.g. robots/mecanum.yaml.",
+    robot: Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/mecanum.yaml.",
                                          show_default=False)],
     omega: Annotated[str | None, typer.Option(
         "--omega", metavar="W1,W2,...", help="Constant wheel speeds, rad/s, one per driven wheel in the robot file's order.",
@@ -151,6 +151,7 @@ def run(
         echo_json(summary_dict(traj, files))
     else:
         echo(summary_text(traj, files))
+    wrote([p for p in files.values() if p], outs.replaced, to_stderr=json_out)
     for text in report.unit_warnings(rob) + run_warnings(kin, traj):
         warn(f"{robot}: {text}")
     for text in speed_warnings(rob, traj, source):
@@ -318,8 +319,8 @@ def summary_text(traj: Trajectory, files: dict[str, str | None]) -> str:
         f"distance:    {_show(traj.distance)} m",
         f"max slip:    {_show(traj.max_slip, 3)} rad/s" + _slip_parts(traj),
     ]
-    written = [path for path in files.values() if path]
-    lines.append("wrote:       " + (", ".join(written) if written else "nothing"))
+    if not any(files.values()):
+        lines.append("wrote:       nothing")
     return "\n".join(lines)
 
 

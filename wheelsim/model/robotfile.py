@@ -31,7 +31,14 @@ def load_robot(path: str | os.PathLike[str]) -> Robot:
 
 def parse_robot(text: str, source: str = "<robot>") -> Robot:
     """Validate robot-file YAML text; ``source`` names it in error messages."""
+    first = text.lstrip().split("\n", 1)[0].replace(" ", "")
+    if first.startswith("t,") or source.lower().endswith(".csv"):
+        raise RobotFileError("this looks like a CSV (a run's trajectory or a schedule), not a robot file",
+                             source=source, line=1, hint="a robot file is YAML with name: and wheels:")
     data, lines = parse_yaml(text, source, RobotFileError)
+    if _looks_like_schedule(data):
+        raise RobotFileError("this looks like a schedule (segments with durations), not a robot file", source=source,
+                             line=1, hint="give it with --schedule, and a robot file (name:, wheels:) as the robot")
     if not isinstance(data, dict):
         raise RobotFileError(f"the top level must be a mapping (name:, wheels:), not {_kind(data)}",
                              source=source, line=1)
@@ -146,6 +153,13 @@ def _model_at(path: Path) -> str:
     if path[:1] in (("body",), ("skid",)) and len(path) == 2:
         return str(path[0])
     return "robot"
+
+
+def _looks_like_schedule(data: Any) -> bool:
+    """A schedule document: ``segments:`` without ``wheels:``, or a list of mappings with ``duration``."""
+    if isinstance(data, dict):
+        return "segments" in data and "wheels" not in data
+    return isinstance(data, list) and bool(data) and all(isinstance(x, dict) and "duration" in x for x in data)
 
 
 def _kind(value: Any) -> str:

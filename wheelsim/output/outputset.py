@@ -129,6 +129,8 @@ class OutputSet:
         self._temps: dict[str, str] = {}
         self._extra: list[str] = []
         self.committed = False
+        self.replaced: set[str] = set()
+        """Targets that were regular files before :meth:`commit` replaced them (what a run overwrote)."""
         self._check()
         for folder in sorted({os.path.dirname(os.path.abspath(p)) for p in self.targets.values()
                               if not is_special(p)}):
@@ -190,6 +192,8 @@ class OutputSet:
             with _locked({os.path.dirname(os.path.abspath(self.targets[k])) for k in plain}):
                 for key, tmp in plain.items():
                     target = self.targets[key]
+                    if os.path.isfile(target):
+                        self.replaced.add(target)
                     try:
                         os.chmod(tmp, modes[key])
                         os.replace(tmp, target)

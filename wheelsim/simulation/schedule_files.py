@@ -137,6 +137,10 @@ def parse_yaml_schedule(text: str, source: str = "<schedule>") -> SegmentSchedul
     """YAML text -> SegmentSchedule, checking every key, type and sign with its line."""
     data, lines = parse_yaml(text, source, ScheduleError)
     prefix: Path = ()
+    if isinstance(data, dict) and "wheels" in data and "segments" not in data:
+        raise ScheduleError("this looks like a robot file (it has wheels:), not a schedule", source=source, line=1,
+                            hint="give the robot file as the robot, and a schedule (segments with durations) "
+                                 "with --schedule")
     if isinstance(data, dict):
         extra = sorted(set(data) - {"segments", "description"})
         if extra:
