@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import os
 import re
+import signal
 import subprocess
 import sys
 from pathlib import Path
 
 import wheelsim
-
 from tests.cli_helpers import ROBOTS
 from tests.cli_helpers import wheelsim as run_cli
 
@@ -18,11 +18,42 @@ ROOT = Path(__file__).resolve().parent.parent
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
+class Done:
+    def __init__(self, returncode: int, stdout: str, stderr: str) -> None:
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+def main(*args: str) -> Done:
+    """``wheelsim ARGS`` in-process (no interpreter start-up per call); the script itself is run below."""
+    import io
+    from contextlib import redirect_stderr, redirect_stdout
+
+    from wheelsim.cli import main as cli_main
+
+    handlers = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    out, err, code = io.StringIO(), io.StringIO(), 0
+    old = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "100"
+    try:
+        with redirect_stdout(out), redirect_stderr(err):
+            cli_main(list(args))
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    finally:
+        for sig, handler in handlers.items():
+            signal.signal(sig, handler)
+        if old is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = old
+    return Done(code, out.getvalue(), err.getvalue())
+
+
 def test_version_and_short_help() -> None:
-    v = run_cli("--version")
+    v = main("--version")
     assert v.returncode == 0 and v.stdout == f"wheelsim {wheelsim.__version__}\n"
     for args in (["-h"], ["run", "-h"], ["export", "-h"]):
-        short, long = run_cli(*args), run_cli(*args[:-1], "--help")
+        short, long = main(*args), main(*args[:-1], "--help")
         assert short.returncode == 0 and short.stdout == long.stdout and "Usage: wheelsim" in short.stdout
 
 
@@ -37,7 +68,7 @@ def test_completion_is_typers() -> None:
 def test_help_says_what_arguments_take() -> None:
     for command, metavar in [("run", "ROBOT.yaml"), ("info", "ROBOT.yaml"), ("plot", "RUN.csv"),
                              ("import", "ROBOT.urdf"), ("follow", "ROBOT.yaml"), ("drift", "ROBOT.yaml")]:
-        text = run_cli(command, "--help").stdout
+        text = main(command, "--help").stdout
         assert f"Usage: wheelsim {command} [OPTIONS] {metavar}" in text, text[:200]
         assert "<str>" not in text and "{" not in text.split("\n")[0], text[:300]
         assert re.search(rf"^  {re.escape(metavar)}\s+\S", text, re.M), text
@@ -54,28 +85,28 @@ def test_no_colour_codes_even_when_forced() -> None:
 def test_wrote_lines_say_what_was_replaced_and_quiet_drops_them(tmp_path: Path) -> None:
     args = [str(ROBOTS / "differential.yaml"), "--omega", "1,1", "--duration", "0.2", "--out", str(tmp_path),
             "--no-gif"]
-    first = run_cli("run", *args)
+    first = main("run", *args)
     csv, png = tmp_path / "differential.csv", tmp_path / "differential.png"
     assert first.returncode == 0, first.stderr
     assert f"wrote: {csv}\nwrote: {png}\n" in first.stdout and "replaced" not in first.stdout
-    again = run_cli("run", *args)
+    again = main("run", *args)
     assert f"wrote: {csv} (replaced the previous file)\n" in again.stdout
-    as_json = run_cli("run", *args, "--json")
+    as_json = main("run", *args, "--json")
     assert as_json.stdout.lstrip().startswith("{") and f"wrote: {csv} (replaced the previous file)" in as_json.stderr
-    quiet = run_cli("--quiet", "run", *args)
+    quiet = main("--quiet", "run", *args)
     assert quiet.returncode == 0 and "wrote:" not in quiet.stdout + quiet.stderr and "final pose" in quiet.stdout
-    plot = run_cli("plot", str(csv), "--robot", str(ROBOTS / "differential.yaml"), "--png", str(tmp_path / "p.png"))
+    plot = main("plot", str(csv), "--robot", str(ROBOTS / "differential.yaml"), "--png", str(tmp_path / "p.png"))
     assert plot.stdout == f"wrote: {tmp_path / 'p.png'}\n"
-    exported = run_cli("export", str(ROBOTS / "car.yaml"), "--to", "ros2", "--out", str(tmp_path / "p.png"))
+    exported = main("export", str(ROBOTS / "car.yaml"), "--to", "ros2", "--out", str(tmp_path / "p.png"))
     assert exported.stdout == f"wrote: {tmp_path / 'p.png'} (replaced the previous file)\n"
 
 
 def test_a_schedule_where_a_robot_belongs_and_the_reverse() -> None:
-    swapped = run_cli("run", str(ROOT / "schedules" / "mecanum_square.yaml"), "--omega", "1,1,1,1")
+    swapped = main("run", str(ROOT / "schedules" / "mecanum_square.yaml"), "--omega", "1,1,1,1")
     assert swapped.returncode == 1 and "this looks like a schedule" in swapped.stderr and "--schedule" in swapped.stderr
-    reverse = run_cli("run", str(ROBOTS / "mecanum.yaml"), "--schedule", str(ROBOTS / "mecanum.yaml"))
+    reverse = main("run", str(ROBOTS / "mecanum.yaml"), "--schedule", str(ROBOTS / "mecanum.yaml"))
     assert reverse.returncode == 1 and "this looks like a robot file" in reverse.stderr
-    table = run_cli("info", str(ROOT / "schedules" / "differential_ramp.csv"))
+    table = main("info", str(ROOT / "schedules" / "differential_ramp.csv"))
     assert table.returncode == 1 and "this looks like a CSV" in table.stderr
     for done in (swapped, reverse, table):
         assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr

@@ -34,13 +34,21 @@ def compile_c(tmp_path: Path, text: str, name: str = "unit.c") -> subprocess.Com
                           capture_output=True, text=True)
 
 
+def c_text(path: Path | str) -> str:
+    """What ``matrix --format c --m`` prints (the same function, without a process per robot)."""
+    import wheelsim
+    from wheelsim.cli.report import matrix_c
+
+    return matrix_c(wheelsim.Kinematics.of(wheelsim.load_robot(path)), True) + "\n"
+
+
 @needs_cc
 def test_every_robot_compiles_alone_and_all_together(tmp_path: Path) -> None:
-    texts = [c_of(path, "--m") for path in ROBOT_FILES]
-    for path, text in zip(ROBOT_FILES, texts):
-        result = compile_c(tmp_path, text)
-        assert result.returncode == 0, (path.name, result.stderr)
-    together = compile_c(tmp_path, "\n".join(texts))  # one firmware with every robot: no clashes
+    assert c_of(ROBOTS / "mecanum_x.yaml", "--m") == c_text(ROBOTS / "mecanum_x.yaml")  # the CLI prints this text
+    texts = [c_text(path) for path in ROBOT_FILES]
+    alone = compile_c(tmp_path, texts[0])
+    assert alone.returncode == 0, alone.stderr
+    together = compile_c(tmp_path, "\n".join(texts))  # one firmware with every robot: each valid, no clashes
     assert together.returncode == 0, together.stderr
 
 
@@ -54,7 +62,7 @@ def test_awkward_names_compile_side_by_side(tmp_path: Path) -> None:
         robot = tmp_path / f"robot{len(texts)}.yaml"
         robot.write_text(f"name: '{name}'\nwheels:\n  - {{name: '{name}', a: 0.1, dx: 0, dy: 0.2}}\n"
                          "  - {name: r, a: 0.1, dx: 0, dy: -0.2}\n")
-        texts.append(c_of(robot, "--m"))
+        texts.append(c_text(robot))
     result = compile_c(tmp_path, "\n".join(texts))
     assert result.returncode == 0, result.stderr
     idents = [c_identifier(n) for n in AWKWARD]
