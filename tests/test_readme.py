@@ -22,6 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 NOT_COMMANDS = {
     "wheelsim info broken.yaml", "wheelsim info typo.yaml",  # illustrate messages of files not in the repository
+    "wheelsim run m.yaml --omega 1,1,1,1 --csv m.yaml",     # illustrates the refusal of an output that is an input
 }
 
 
