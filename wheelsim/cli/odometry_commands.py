@@ -19,7 +19,7 @@ from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
 from .common import WRITTEN, echo, echo_json, parse_floats, wrote
-from .run_command import plan_outputs, summary_dict, summary_text
+from .run_command import plan_outputs, summary_dict, summary_text, write_outputs
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/differential.yaml.",
                                          show_default=False)]
@@ -89,12 +89,7 @@ def odometry(
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev",
                           hint="e.g. --ticks-per-rev 4096")
     traj = dead_reckon(rob, enc, tpr, pose0)
-    files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
-    with outs:
-        for item in outputs:
-            item.write(traj, rob, outs.temp(item.key))
-        files.update(outs.commit())
-    WRITTEN.extend(path for path in files.values() if path)
+    files = write_outputs(outputs, outs, traj, rob)
     result = summary_dict(traj, files)
     error = None if enc.truth is None else traj.pose[-1] - enc.truth[-1]
     if error is not None:

@@ -141,12 +141,7 @@ def run(
                         initial=pose0, integrator=integrator, interp=interp, steer=steer_v)
     source = "--omega" if omega is not None else "--twist" if twist is not None else str(schedule)
     require_finite(traj, source)
-    files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
-    with outs:
-        for item in outputs:
-            item.write(traj, rob, outs.temp(item.key))
-        files.update(outs.commit())
-    WRITTEN.extend(path for path in files.values() if path)
+    files = write_outputs(outputs, outs, traj, rob)
     if json_out:
         echo_json(summary_dict(traj, files))
     else:
@@ -230,6 +225,18 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
 
         check_frame_options(fps, max_frames, speed)
     return outputs
+
+
+def write_outputs(outputs: list[Output], outs: OutputSet, traj: Trajectory, rob: Robot) -> dict[str, str | None]:
+    """Write every planned output into the set's temporaries, commit them together, and
+    return the summary's files (csv, png, gif: the path written, or None)."""
+    files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
+    with outs:
+        for item in outputs:
+            item.write(traj, rob, outs.temp(item.key))
+        files.update(outs.commit())
+    WRITTEN.extend(path for path in files.values() if path)
+    return files
 
 
 def require_finite(traj: Trajectory, source: str) -> None:
