@@ -67,6 +67,8 @@ def limit_commands(omega: np.ndarray, twist: np.ndarray, from_twist: np.ndarray 
         steer: (..., R, m) commanded steering angles (rad) or None; ``rest`` (m,) their rest angles.
         repeat: steps each row stands for (a constant input's one row holds for every step), for the notes.
     """
+    if not lim.accel_limited and (steer is None or not lim.steer_limited) and _within_speed(omega, lim):
+        return None  # the common case, commands within max_speed: no (N, n) copies or ratios
     w = np.array(omega, dtype=float)
     z = np.array(twist, dtype=float)
     rows = w.shape[:-1]
@@ -126,6 +128,14 @@ def limit_commands(omega: np.ndarray, twist: np.ndarray, from_twist: np.ndarray 
     if touched.any():
         z = np.where(touched[..., None], forward(w, st), z)
     return Limited(w, z, st, np.broadcast_to(np.asarray(omega, dtype=float), w.shape), tuple(notes))
+
+
+def _within_speed(omega: np.ndarray, lim: Limits) -> bool:
+    """True when no commanded wheel speed exceeds its max_speed (per-wheel extremes, no temporaries)."""
+    if not lim.speed_limited or omega.size == 0:
+        return True
+    axes = tuple(range(omega.ndim - 1))
+    return bool(np.all(np.max(omega, axis=axes) <= lim.max_speed) and np.all(-np.min(omega, axis=axes) <= lim.max_speed))
 
 
 def _steps(mask: np.ndarray, total: int) -> str:
