@@ -285,3 +285,53 @@ def test_ctrl_c_while_starting_prints_no_traceback(module: str) -> None:
     assert result.returncode == 130, result.stderr
     assert "Traceback" not in result.stderr and result.stdout == "", result.stderr
     assert result.stderr.startswith("wheelsim: interrupted (SIGINT)") and "nothing was written" in result.stderr
+
+
+# --------------------------------------------------------------------------------------
+# export and import write through the output set too
+
+URDF = ROOT / "tests" / "urdf" / "turtlebot3_burger.urdf"
+
+
+@pytest.mark.parametrize("command", ["export", "import"])
+def test_export_and_import_cannot_overwrite_their_input(command: str, tmp_path: Path,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    if command == "export":
+        source = tmp_path / "mecanum_x.yaml"  # an X layout: one the controller takes
+        shutil.copy(ROBOTS / "mecanum_x.yaml", source)
+        args = ["export", str(source), "--to", "ros2"]
+        what = "robot file"
+    else:
+        source = tmp_path / "burger.urdf"
+        shutil.copy(URDF, source)
+        args = ["import", str(source)]
+        what = "URDF"
+    before = source.read_bytes()
+    (tmp_path / "sub").mkdir()
+    for out in (str(source), str(tmp_path / "sub" / ".." / source.name)):
+        code, stdout, err = run_main([*args, "--out", out], capsys)
+        assert code == 1 and f"would overwrite the {what}" in err and "Traceback" not in err, err
+        assert stdout == "" and source.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([source.name, "sub"]), "no temporary left"
+
+
+def test_export_replaces_a_symlink_and_cleans_a_killed_runs_temporary(tmp_path: Path,
+                                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    secret = tmp_path / "secret.yaml"
+    secret.write_bytes(b"# not a parameter file; the link's target must survive\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    target = out / "params.yaml"
+    target.symlink_to(secret)
+    killed = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    (out / f".wheelsim-{killed.pid}-deadbeef0000.tmp").write_bytes(b"half a file")
+    killed.kill()
+    killed.wait()
+    code, stdout, err = run_main(["export", str(ROBOTS / "mecanum_x.yaml"), "--to", "ros2", "--out", str(target)],
+                                 capsys)
+    assert code == 0, err
+    assert secret.read_bytes() == b"# not a parameter file; the link's target must survive\n"
+    assert not target.is_symlink() and "mecanum_drive_controller" in target.read_text()
+    assert sorted(p.name for p in out.iterdir()) == ["params.yaml"], "the killed run's temporary is removed"
+    assert [line for line in stdout.splitlines() if line.startswith("wrote:")] == [f"wrote: {target}"
+                                                                                    " (replaced the previous file)"]

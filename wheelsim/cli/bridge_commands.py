@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
-import os
 from typing import Annotated, Optional
 
 import typer
 
 from ..errors import OptionError, WheelsimError
 from ..model.robotfile import load_robot
-from ..output.atomic import atomic_file, check_target
+from ..output.outputset import OutputSet
+from ..output.table import write_text
 from . import app
-from .common import wrote
+from .common import WRITTEN, wrote
 
 EXPORT_TARGETS = ("ros2",)
 
@@ -36,8 +36,8 @@ def export_command(
     """
     if to not in EXPORT_TARGETS:
         raise OptionError(f"unknown target {to!r}", source="--to", hint="choose one of " + ", ".join(EXPORT_TARGETS))
-    if out:
-        check_target(out)
+    # checked before any work: an --out that is the robot file itself is refused
+    outs = None if out is None else OutputSet({"YAML": out}, {"robot file": robot})
     from ..bridges.ros2 import export_ros2, to_yaml
 
     rob = load_robot(robot)
@@ -45,13 +45,10 @@ def export_command(
         text = to_yaml(export_ros2(rob), robot)
     except WheelsimError as exc:
         raise exc.where(robot) from None
-    if out is None:
+    if outs is None:
         typer.echo(text, nl=False)
         return
-    replaced = [out] if os.path.isfile(out) else []
-    with atomic_file(out) as f:
-        f.write(text)
-    wrote([out], replaced)
+    _commit(outs, "YAML", text)
 
 
 @app.command("import")
@@ -108,8 +105,7 @@ def import_command(
     elif names is not None:
         raise OptionError("--wheels names the wheels --type roller applies to", source="--wheels",
                           hint="add --type roller --phi DEG")
-    if out:
-        check_target(out)
+    outs = None if out is None else OutputSet({"YAML": out}, {"URDF": urdf})
     try:
         with open(urdf, "rb") as f:
             data = f.read(MAX_URDF_BYTES + 1)
@@ -124,10 +120,15 @@ def import_command(
     result = read_urdf(text, urdf, base, roller, roller_all)
     document = robot_yaml(result, urdf)
     parse_robot(document, out or "<imported robot>")  # what is written must be a valid robot file
-    if out is None:
+    if outs is None:
         typer.echo(document, nl=False)
         return
-    replaced = [out] if os.path.isfile(out) else []
-    with atomic_file(out) as f:
-        f.write(document)
-    wrote([out], replaced)
+    _commit(outs, "YAML", document)
+
+
+def _commit(outs: OutputSet, key: str, text: str) -> None:
+    """Write ``text`` as the set's one output and put it in place (as ``run`` does its set)."""
+    with outs:
+        write_text(outs.temp(key), text)
+        WRITTEN.extend(outs.commit().values())
+    wrote(list(outs.targets.values()), outs.replaced)
