@@ -190,3 +190,30 @@ def test_cli_follow_refusals_are_one_line(tmp_path: FsPath) -> None:
     assert_clean_refusal(result, 1, "--speed")
     result = wheelsim("follow", str(car), "--path", str(tmp_path / "missing.csv"), "--out", str(tmp_path))
     assert_clean_refusal(result, 1, "missing.csv", "not found")
+
+
+def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPath) -> None:
+    path = tmp_path / "square.yaml"
+    path.write_bytes((ROOT / "paths" / "square.yaml").read_bytes())
+    before = path.read_bytes()
+    robot = str(ROOT / "robots" / "mecanum_x.yaml")
+    # the CSV, a picture or the page named as the path file (or the robot file): refused
+    # before anything is simulated or written, the inputs byte for byte as they were
+    for flag, target, what in (("--csv", path, "path"), ("--png", path, "path"), ("--html", path, "path"),
+                               ("--html", FsPath(robot), "robot file")):
+        result = wheelsim("follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif", flag, str(target))
+        assert_clean_refusal(result, 1, str(target), f"would overwrite the {what}")
+        assert path.read_bytes() == before
+        assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())  # not even the CSV
+    # an output that is a symlink is replaced by a regular file; the link's target is left alone
+    (tmp_path / "o").mkdir(exist_ok=True)
+    keep = tmp_path / "keep.txt"
+    keep.write_text("mine")
+    link = tmp_path / "o" / "run.csv"
+    link.symlink_to(keep)
+    result = wheelsim("follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif", "--no-png",
+                      "--csv", str(link), "--dt", "0.05")
+    assert result.returncode == 0, result.stderr
+    assert not link.is_symlink() and link.read_text().startswith("t,x,y,psi") and keep.read_text() == "mine"
+    written = [ln for ln in result.stdout.splitlines() if ln.startswith("wrote:")]
+    assert len(written) == 1 and written[0].startswith(f"wrote: {link} ")  # one line per file, saying it replaced one

@@ -168,3 +168,43 @@ def test_html_refuses_other_extensions_and_undrawable_runs(tmp_path) -> None:
         write_html(Trajectory(traj.robot, traj.wheels, traj.t, pose, traj.twist, traj.omega), robot, tmp_path / "x.html")
     write_html(traj, robot, tmp_path / "x.htm")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.htm"]
+
+
+# Pixels of the scene layer (path, grid, the path asked for) near canvas point (px, py):
+# the number within 2 pixels that are the pale grey of the path asked for (colours.GHOST).
+GHOST_NEAR = """
+const c = document.getElementById('scene'), g = c.getContext('2d');
+return arguments[0].map(([px, py]) => {
+  const d = g.getImageData(Math.round(px) - 2, Math.round(py) - 2, 5, 5).data; let n = 0;
+  for (let i = 0; i < d.length; i += 4)
+    if (Math.abs(d[i] - 200) <= 3 && Math.abs(d[i + 1] - 200) <= 3 && Math.abs(d[i + 2] - 200) <= 3) n++;
+  return n; });
+"""
+
+
+def test_the_follow_page_draws_the_path_asked_for_and_plays_the_csv(tmp_path, browser) -> None:
+    from tests.cli_helpers import ROOT, wheelsim
+
+    page, csv, gif = tmp_path / "f.html", tmp_path / "f.csv", tmp_path / "f.gif"
+    done = wheelsim("follow", str(ROOT / "robots" / "mecanum_x.yaml"), "--path", str(ROOT / "paths" / "square.yaml"),
+                    "--dt", "0.05", "--out", str(tmp_path), "--csv", str(csv), "--no-png", "--gif", str(gif),
+                    "--max-frames", "3", "--html", str(page))
+    assert done.returncode == 0, done.stderr
+    assert [ln.split()[1] for ln in done.stdout.splitlines() if ln.startswith("wrote:")] == [str(csv), str(gif), str(page)]
+    rows = csvfile.read_csv(csv, robot="mecanum_x")
+    browser.get(page.as_uri())  # type: ignore[attr-defined]
+    to_pixel = "return arguments[0].map(p => window.wheelsim.toPixel(p[0], p[1]))"
+    # the 2 m square asked for: points along its four sides are drawn pale grey; its centre is not
+    sides = [(s, 0.0) for s in (0.5, 1.0, 1.5)] + [(2.0, s) for s in (0.5, 1.5)] + [(s, 2.0) for s in (0.5, 1.5)] \
+        + [(0.0, s) for s in (0.5, 1.5)]
+    on = browser.execute_script(GHOST_NEAR, browser.execute_script(to_pixel, sides))  # type: ignore[attr-defined]
+    off = browser.execute_script(GHOST_NEAR, browser.execute_script(to_pixel, [(1.0, 1.0), (1.0, 0.5)]))  # type: ignore[attr-defined]
+    assert all(n >= 5 for n in on), on
+    assert off == [0, 0]
+    # and the slider plays the run: the drawn state is the CSV's row
+    n = browser.execute_script("return window.wheelsim.frames")  # type: ignore[attr-defined]
+    assert n == len(rows.t)
+    for k in (0, n // 3, n - 1):
+        state = browser.execute_script(f"window.wheelsim.setFrame({k}); return window.wheelsim.state()")  # type: ignore[attr-defined]
+        np.testing.assert_allclose([state["t"], state["x"], state["y"], state["psi"]], [rows.t[k], *rows.pose[k]],
+                                   rtol=0, atol=1e-12)

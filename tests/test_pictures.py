@@ -170,6 +170,27 @@ def test_strafe_gif_moves_up_in_real_time(tmp_path) -> None:
     assert (tmp_path / "again.gif").read_bytes() == data
 
 
+def test_gif_draws_the_path_asked_for_under_the_trail_and_keeps_it_in_view(tmp_path) -> None:
+    from wheelsim.pictures import colours as C
+
+    traj, robot = closed_form(MECANUM, STRAFE, T=4.0)  # strafes 1.8 m up from the origin
+    asked = np.array([[3.0, 1.0], [4.0, 1.0], [5.0, 1.0]])  # 2 m east-west, beyond where the robot goes
+    write_gif(traj, robot, tmp_path / "f.gif", size=(240, 240), max_frames=2, reference=asked)
+    write_gif(traj, robot, tmp_path / "plain.gif", size=(240, 240), max_frames=2)
+    (first, _last), _ = frames_of((tmp_path / "f.gif").read_bytes())
+    ghost = lambda rgb: np.all(np.abs(rgb.astype(int) - C.GHOST) <= 6, axis=-1)  # noqa: E731
+    # the asked path is the one long pale grey line: the image row with most of its colour
+    mask = ghost(first)
+    row = int(np.argmax(mask.sum(axis=1)))
+    xs = np.flatnonzero(mask[row])
+    assert xs.size > 40 and ghost(frames_of((tmp_path / "plain.gif").read_bytes())[0][0]).sum(axis=1).max() < 10
+    # where it is, in units of its own 2 m length, from the body at the origin: centred 4 m east, 1 m north
+    start = centroid(first, COLOURS["body"])
+    ppm = (xs.max() - xs.min()) / 2.0
+    assert (xs.min() + xs.max()) / 2 - start[0] == pytest.approx(4.0 * ppm, rel=0.05)
+    assert start[1] - row == pytest.approx(1.0 * ppm, rel=0.1)
+
+
 def test_diagonal_moves_at_45_degrees_on_equal_axes(tmp_path) -> None:
     robot_text = MECANUM
     kin = Kinematics.of(parse_robot(robot_text))

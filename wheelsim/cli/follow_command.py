@@ -1,20 +1,32 @@
-"""``wheelsim follow``: drive a robot along a path with a controller; write CSV, PNG and GIF like ``run``."""
+"""``wheelsim follow``: drive a robot along a path with a controller; write CSV, PNG, GIF and HTML like ``run``.
+
+The outputs go through ``run``'s :class:`~wheelsim.output.outputset.OutputSet` and
+:func:`~wheelsim.cli.run_command.write_outputs`: checked before anything is simulated (an
+output that is the robot file, the path file or another output is refused), written to
+temporaries, put in place together, one ``wrote:`` line per file.
+"""
 
 from __future__ import annotations
 
 import math
 import os
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 import typer
 
 from ..errors import WheelsimError
+from ..model.robot import Robot
 from ..model.robotfile import load_robot
-from ..output.atomic import check_target, prepare_dir
-from . import app, report
-from .common import echo, echo_json, parse_floats, warn
-from .run_command import _show
+from ..output.outputset import OutputSet
+from . import app, progress, report
+from .common import echo, echo_json, parse_floats, warn, wrote
+from .run_command import Output, _show, check_picture_paths, write_outputs
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..follow.loop import FollowResult
+    from ..follow.path import Path
+    from ..simulation.trajectory import Trajectory
 
 OPTION_NAMES = {"speed": "--speed", "lookahead": "--lookahead", "tolerance": "--tolerance", "dt": "--dt",
                 "duration": "--duration", "controller": "--controller", "initial": "--initial",
@@ -50,6 +62,9 @@ def follow_command(
                                             show_default=False)] = None,
     gif: Annotated[str | None, typer.Option("--gif", metavar="PATH", help="GIF path [default: OUT/<robot>-follow.gif].",
                                             show_default=False)] = None,
+    html: Annotated[str | None, typer.Option("--html", metavar="PATH", help="Also write a self-contained HTML page "
+                                             "that plays the run over the path (slider, speed, panels).",
+                                             show_default=False)] = None,
     no_png: Annotated[bool, typer.Option("--no-png", help="Do not draw the PNG.")] = False,
     no_gif: Annotated[bool, typer.Option("--no-gif", help="Do not animate the GIF.")] = False,
     fps: Annotated[float | None, typer.Option("--fps", metavar="FPS", help="GIF frames per second [default: real time, "
@@ -61,8 +76,8 @@ def follow_command(
 
     Pure pursuit (differential drives, cars) or a pose controller that also keeps the path's
     psi (omnidirectional robots). The CSV is run's plus the nearest path point (ref_x, ref_y,
-    ref_psi) and the signed cross-track error (m, left positive); the PNG draws the path
-    under the trail. A car asked for a turn tighter than its minimum radius is refused; a
+    ref_psi) and the signed cross-track error (m, left positive); the PNG, the GIF and the
+    HTML page (--html) draw the path under the trail. A car asked for a turn tighter than its minimum radius is refused; a
     goal not reached within --duration is said on stderr (and "reached": false in --json).
 
     Example: wheelsim follow robots/mecanum_x.yaml --path paths/figure8.csv --speed 0.5
@@ -80,38 +95,30 @@ def follow_command(
         from ..pictures.animate import check_frame_options
 
         check_frame_options(fps, max_frames)
-    files = _targets(rob.name, out, csv, None if no_png else png or "", None if no_gif else gif or "")
+    found: dict[str, Any] = {}  # the result, for the writers (they run after follow())
+    outputs = plan_outputs(rob.name, course, found, out, csv, None if no_png else png or "",
+                           None if no_gif else gif or "", html, fps, max_frames)
+    outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "path": path})
+    check_picture_paths(outputs)
     try:
-        res = follow(rob, course, controller=controller, speed=speed, lookahead=lookahead, tolerance=tolerance,
-                     duration=duration, dt=dt, initial=pose0)
+        with progress.phase("following"):
+            res = follow(rob, course, controller=controller, speed=speed, lookahead=lookahead, tolerance=tolerance,
+                         duration=duration, dt=dt, initial=pose0)
     except WheelsimError as exc:
         if exc.source in OPTION_NAMES:
             exc.source = OPTION_NAMES[exc.source]
         elif exc.source is None or exc.source == "path":
             exc.source = path
         raise
+    found["result"] = res
     traj = res.trajectory
-    from ..output.csvfile import write_csv
-
-    extra = {"ref_x": res.reference[:, 0], "ref_y": res.reference[:, 1], "ref_psi": res.reference[:, 2],
-             "cross_track": res.cross_track}
-    if course.psi is None:
-        del extra["ref_psi"]
-    write_csv(traj, files["csv"], extra)  # type: ignore[arg-type]
-    if files["png"]:
-        from ..pictures.plot import write_png
-
-        write_png(traj, rob, files["png"], follow_path=course.xy)
-    if files["gif"]:
-        from ..pictures.animate import write_gif
-        from .picture_commands import announce_gif, gif_progress
-
-        announce_gif(write_gif(traj, rob, files["gif"], fps=fps, max_frames=max_frames, progress=gif_progress()))
+    files = write_outputs(outputs, outs, traj, rob)
     doc = summary(res, course.source, course.length, files)
     if json_out:
         echo_json(doc)
     else:
         echo(summary_text(doc))
+    wrote([p for p in files.values() if p], outs.replaced, to_stderr=json_out)
     if not res.reached:
         to_goal = float(np.hypot(*(traj.pose[-1, :2] - course.xy[-1])))
         warn(f"{path}: goal not reached within {res.time:g} s (the robot ended {to_goal:.3g} m from it, tolerance "
@@ -120,18 +127,54 @@ def follow_command(
         warn(f"{robot}: {text}")
 
 
-def _targets(name: str, out: str, csv: str | None, png: str | None, gif: str | None) -> dict[str, str | None]:
-    """The files to write, checked (and their directories made) before anything is simulated."""
+def plan_outputs(name: str, course: Path, found: dict[str, Any], out: str, csv: str | None, png: str | None,
+                 gif: str | None, html: str | None, fps: float | None, max_frames: int) -> list[Output]:
+    """The files ``follow`` writes, as ``run``'s :class:`Output` list (CSV always).
+
+    ``png`` / ``gif``: None to skip, "" for ``OUT/<robot>-follow.<ext>``; ``html``: None or
+    its path. Every picture draws ``course`` under the trail; the CSV gains the reference
+    columns. The writers read the follow result from ``found["result"]``.
+    """
     def where(given: str | None, ext: str) -> str:
         return given if given else os.path.join(out, f"{name}-follow.{ext}")
 
-    files: dict[str, str | None] = {"csv": where(csv, "csv"), "png": None if png is None else where(png, "png"),
-                                    "gif": None if gif is None else where(gif, "gif")}
-    for target in files.values():
-        if target:
-            check_target(target)
-            prepare_dir(os.path.dirname(target) or ".")
-    return files
+    def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:
+        from ..output.csvfile import write_csv as write
+
+        res: FollowResult = found["result"]
+        extra = {"ref_x": res.reference[:, 0], "ref_y": res.reference[:, 1], "ref_psi": res.reference[:, 2],
+                 "cross_track": res.cross_track}
+        if course.psi is None:
+            del extra["ref_psi"]
+        write(traj, file, extra, progress=progress.bar("CSV", "rows"))
+
+    def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
+        from ..pictures.plot import write_png as plot
+
+        with progress.phase("PNG"):
+            plot(traj, robot, file, follow_path=course.xy)
+
+    def write_gif(traj: Trajectory, robot: Robot, file: str) -> None:
+        from ..pictures.animate import write_gif as animate
+        from .picture_commands import announce_gif, fps_warning, gif_progress
+
+        fps_warning(fps, traj)
+        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(),
+                             reference=course.xy))
+
+    def write_html(traj: Trajectory, robot: Robot, file: str) -> None:
+        from ..pictures.html import write_html as page
+
+        page(traj, robot, file, reference=course.xy, title=f"wheelsim follow: {robot.name} on {course.source}")
+
+    outputs = [Output("csv", where(csv, "csv"), write_csv)]
+    if png is not None:
+        outputs.append(Output("png", where(png, "png"), write_png))
+    if gif is not None:
+        outputs.append(Output("gif", where(gif, "gif"), write_gif))
+    if html is not None:
+        outputs.append(Output("html", html, write_html))
+    return outputs
 
 
 def summary(res: Any, source: str, length: float, files: dict[str, str | None]) -> dict[str, Any]:
@@ -181,6 +224,4 @@ def summary_text(doc: dict[str, Any]) -> str:
                      f"{doc['steps']} steps")
     if doc["min_turning_radius"] is not None:
         lines.append(f"turning:      minimum radius {_show(doc['min_turning_radius'], 4)} m (max_steer)")
-    written = [p for p in doc["files"].values() if p]
-    lines += [f"wrote: {p}" for p in written] or ["wrote:        nothing"]
     return "\n".join(lines)

@@ -217,12 +217,14 @@ class _PixelMap:
 
 
 def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
-                size: tuple[int, int]) -> tuple[Any, _PixelMap, float, float, np.ndarray]:
+                size: tuple[int, int], reference: np.ndarray | None = None
+                ) -> tuple[Any, _PixelMap, float, float, np.ndarray]:
     """Render the still parts once with matplotlib.
 
     Returns the P-mode background, the pixel map, the font scale, metres per pixel and the
     path's rows decimated to half a pixel (drawn faint here, and as the trail by the frames).
-    ``angles`` are the wheel angles at ``ext_rows`` (for the extent).
+    ``angles`` are the wheel angles at ``ext_rows`` (for the extent); ``reference`` (P, 2+)
+    is a path asked for (``follow``), drawn wide and pale under everything and kept in view.
     """
     from PIL import Image
 
@@ -236,9 +238,11 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
     right, top = 1.2 * em / w, 2.2 * em / h
     ax = fig.add_axes((left, bottom, 1 - left - right, 1 - bottom - top))
     aw, ah = (1 - left - right) * w, (1 - bottom - top) * h
-    limits = draw.equal_limits(draw.extent(fp, traj.pose[ext_rows], angles), aw / ah, minimum=4 * fp.size / 3)
+    box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles), reference)
+    limits = draw.equal_limits(box, aw / ah, minimum=4 * fp.size / 3)
     rows = plot.path_rows(traj, limits, (aw, ah))
     plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k)
+    plot.reference_line(ax, reference, limits, aw, k)
     fig.text(left, 1 - 0.3 * em / h, f"{robot.name}", fontsize=fontsize * 1.1, ha="left", va="top")
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
@@ -266,7 +270,7 @@ def _flat(points: np.ndarray) -> list[float]:
 def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, fps: float | None = None,
               max_frames: int = DEFAULT_MAX_FRAMES, size: tuple[int, int] = DEFAULT_SIZE,
               progress: ProgressCallback | None = None, theta: np.ndarray | None = None,
-              speed: float | None = None) -> GifInfo:
+              speed: float | None = None, reference: np.ndarray | None = None) -> GifInfo:
     """Write the animated GIF of a run to ``path`` atomically, frame by frame.
 
     Args:
@@ -283,6 +287,8 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             A wheel that slips (sideways, or fighting the others) is outlined in the slip colour.
         speed: play this many times faster than real time (the clock shows simulated time);
             None = :func:`auto_speed` (real time up to 60 s, faster for longer runs).
+        reference: optional (P, 2+) ground-frame path in m drawn under the trail, wide and
+            pale (``wheelsim follow``'s path), and kept in view.
 
     Returns:
         GifInfo: frames, states, timing and why it was subsampled (for the CLI's stderr note).
@@ -310,7 +316,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             return draw.trajectory_angles(robot, fp, traj, r)
         return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
 
-    bg, pix, scale, mpp, trail_rows = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size)
+    bg, pix, scale, mpp, trail_rows = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size, reference)
     small = draw.wheel_pixels(fp, mpp)
     factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
     fpd = draw.enlarged(fp, factor)

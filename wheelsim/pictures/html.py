@@ -79,7 +79,7 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
         return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
 
     ext_rows = draw.extent_rows(traj.pose)
-    box = draw.extent(fp, traj.pose[ext_rows], angles_at(ext_rows))
+    box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles_at(ext_rows)), reference)
     span = max(box[1] - box[0], box[3] - box[2], 4 * fp.size / 3)
     px = traj.pose[:, :2] * (PATH_VIEW_PX / span)
     tol = plot.PATH_TOL_PX
@@ -223,7 +223,7 @@ _TEMPLATE = r"""<!DOCTYPE html>
 <p class="key">Drawn to scale from above, x east, y north (metres). <span class="motion">Blue</span>: the path
 (faint ahead, solid behind). Grey body, black heading mark; dark tyres (pale without a motor) with roller
 stripes and a white arrow for the way each wheel spins; a <span class="slip">vermillion</span> outline: the
-wheel slips. The clock shows simulated time; the speed plays it faster or slower.</p>
+wheel slips. The clock shows simulated time; the speed plays it faster or slower.<span id="refkey"></span></p>
 <script id="wheelsim-data" type="application/json">@DATA@</script>
 <script>
 "use strict";
@@ -231,6 +231,7 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
   const D = JSON.parse(document.getElementById("wheelsim-data").textContent);
   const R = D.robot, F = D.frames, K = D.colours;
   const nF = F.t.length;
+  if (D.reference) document.getElementById("refkey").textContent = " Wide pale grey: the path asked for.";
   document.getElementById("title").textContent = D.name + ": " + D.duration + " s" +
     (D.path_tol_px ? " (path drawn to " + D.path_tol_px.toFixed(1) + " px: it has too many laps for more)" : "");
   const scene = document.getElementById("scene"), layer = document.getElementById("robot");
@@ -263,7 +264,9 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
       const [, py] = toPixel(0, y); g.beginPath(); g.moveTo(0, py); g.lineTo(W, py); g.stroke();
       if (py < H - 18) g.fillText(+y.toPrecision(6) + "", 2, py - 2);  // clear of the x labels
     }
-    if (D.reference) polyline(g, D.reference, D.reference.length, K.muted, 1.5, [6, 4]);
+    // the path asked for (follow): wide and pale under everything, as in the PNG and GIF
+    if (D.reference) { g.save(); g.lineCap = "round"; g.lineJoin = "round";
+      polyline(g, D.reference, D.reference.length, K.ghost, 5); g.restore(); }
     polyline(g, D.path, D.path.length, K.motion, 1.2, [5, 4], 0.45);
   }
   function polyline(g, pts, n, colour, width, dash, alpha) {

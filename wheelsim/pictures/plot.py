@@ -46,6 +46,8 @@ MIN_WHEEL_PX = 7.0
 PATH_TOL_PX = 0.5
 """The drawn path stays within this many pixels of the full one."""
 SKID_TOL = draw.SKID
+REFERENCE_WIDTH = 3.0
+"""Points: how wide the path asked for (``follow``) is drawn under the trail, at scale 1."""
 
 # Kept for callers of the old names; every colour comes from colours.py.
 PATH = C.MOTION
@@ -160,6 +162,31 @@ def path_axes(ax: Axes, traj: Trajectory, limits: tuple[float, float, float, flo
     ax.plot([xy[0, 0]], [xy[0, 1]], marker="o", markersize=4 * lw, color=C.mpl(C.MOTION), zorder=1)
 
 
+def include_path(box: tuple[float, float, float, float],
+                 path: np.ndarray | None) -> tuple[float, float, float, float]:
+    """The extent ``box`` (xmin, xmax, ymin, ymax, m) grown to hold ``path`` (P, 2+): a path
+    asked for stays in view even where the robot did not get."""
+    if path is None or not len(path):
+        return box
+    xy = np.asarray(path, float)[:, :2]
+    return (min(box[0], float(np.min(xy[:, 0]))), max(box[1], float(np.max(xy[:, 0]))),
+            min(box[2], float(np.min(xy[:, 1]))), max(box[3], float(np.max(xy[:, 1]))))
+
+
+def reference_line(ax: Axes, path: np.ndarray | None, limits: tuple[float, float, float, float],
+                   width_px: float, lw: float) -> None:
+    """The path asked for (``follow``): wide, pale grey, under everything, decimated to half a pixel.
+
+    ``limits`` are the axes' (m), ``width_px`` their width in pixels.
+    """
+    if path is None or not len(path):
+        return
+    asked = np.asarray(path, float)[:, :2]
+    keep = decimate.path_rows(asked * (width_px / (limits[1] - limits[0])), PATH_TOL_PX)
+    ax.plot(asked[keep, 0], asked[keep, 1], color=C.mpl(C.GHOST), linewidth=REFERENCE_WIDTH * lw, zorder=0.5,
+            solid_capstyle="round", solid_joinstyle="round", label="path asked for")
+
+
 def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np.ndarray | None,
                     signs: np.ndarray | None, skid: np.ndarray | None, style: str, zorder: float, lw: float) -> None:
     """One footprint: style 'end' (full ink), 'start' (pale, or outline only) or 'ghost'."""
@@ -225,10 +252,12 @@ def _bbox(points: np.ndarray) -> tuple[float, float, float, float]:
 
 
 def _place_label(ax: Axes, text: str, around: tuple[float, float, float, float],
-                 avoid: list[tuple[float, float, float, float]], mpp: float, fontsize: float, colour: Any) -> None:
+                 avoid: list[tuple[float, float, float, float]], mpp: float, fontsize: float,
+                 colour: Any) -> tuple[float, float, float, float]:
     """Put ``text`` just outside the box ``around`` (below, above, left, right: the first free side).
 
     ``avoid`` are boxes (data units) the label must not cover; ``mpp`` is metres per pixel.
+    Returns the label's box (data units), for the next label to avoid.
     """
     w = (0.6 * len(text) + 0.8) * em_px(fontsize) * mpp
     h = 1.4 * em_px(fontsize) * mpp
@@ -248,8 +277,15 @@ def _place_label(ax: Axes, text: str, around: tuple[float, float, float, float],
         if inside and not any(_boxes_overlap(box, b) for b in avoid):
             best = (x, y)
             break
+    else:  # no side free of everything: the side that covers the least of it
+        def covered(c: tuple[float, float]) -> float:
+            box = (c[0] - w / 2, c[0] + w / 2, c[1] - h / 2, c[1] + h / 2)
+            return sum(max(0.0, min(box[1], b[1]) - max(box[0], b[0])) * max(0.0, min(box[3], b[3]) - max(box[2], b[2]))
+                       for b in avoid)
+        best = min(candidates, key=covered)
     ax.text(best[0], best[1], text, ha="center", va="center", fontsize=fontsize, color=colour, zorder=7,
             bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.85})
+    return (best[0] - w / 2, best[0] + w / 2, best[1] - h / 2, best[1] + h / 2)
 
 
 def _group_equal(values: np.ndarray, tol: float = 1e-9) -> list[list[int]]:
@@ -333,10 +369,7 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     path_box = (left, bottom, split - left - 1.0 * em, h_px - top - bottom)
     ax = fig.add_axes((path_box[0] / w_px, path_box[1] / h_px, path_box[2] / w_px, path_box[3] / h_px))
     aspect = path_box[2] / path_box[3]
-    box = draw.extent(fp, traj.pose[ext_rows], ext_angles)
-    if path is not None and len(path):  # the asked path stays in view even where the robot did not get
-        box = (min(box[0], float(np.min(path[:, 0]))), max(box[1], float(np.max(path[:, 0]))),
-               min(box[2], float(np.min(path[:, 1]))), max(box[3], float(np.max(path[:, 1]))))
+    box = include_path(draw.extent(fp, traj.pose[ext_rows], ext_angles), path)
     limits = draw.equal_limits(box, aspect, minimum=4 * fp.size / 3)
     mpp = (limits[1] - limits[0]) / path_box[2]  # metres per pixel
     small = draw.wheel_pixels(fp, mpp)
@@ -344,14 +377,12 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     fp_draw = draw.enlarged(fp, factor)
     rows = path_rows(traj, limits, (path_box[2], path_box[3]))
     path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw)
-    if path is not None and len(path):  # the asked path: wide, pale, under everything
-        asked = np.asarray(path, float)[:, :2]
-        keep = decimate.path_rows(asked * (path_box[2] / (limits[1] - limits[0])), PATH_TOL_PX)
-        ax.plot(asked[keep, 0], asked[keep, 1], color=C.mpl(C.GHOST), linewidth=3.0 * lw, zorder=0.5,
-                solid_capstyle="round")
+    reference_line(ax, path, limits, path_box[2], lw)
     title = "path: footprint to scale at start (dashed), ghosts, end"
     if factor > 1.0:
         title = f"path: wheels drawn {factor:.3g}x larger to be seen"
+    if path is not None and len(path):
+        title += "; wide grey: the path asked for"
     ax.set_title(title, fontsize=fs, loc="left")
 
     steps = traj.pose
@@ -385,8 +416,8 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
             psi = traj.pose[marks, 2]
             ax.quiver(traj.pose[marks, 0], traj.pose[marks, 1], np.cos(psi) * length, np.sin(psi) * length,
                       angles="xy", scale_units="xy", scale=1.0, color=C.mpl(C.HEADING), width=0.004, zorder=5)
-    _place_label(ax, "start", start_box, [end_box], mpp, fs * 0.9, C.mpl(C.MUTED))
-    _place_label(ax, "end", end_box, [start_box], mpp, fs * 0.9, C.mpl(C.INK))
+    start_label = _place_label(ax, "start", start_box, [end_box], mpp, fs * 0.9, C.mpl(C.MUTED))
+    _place_label(ax, "end", end_box, [start_box, start_label], mpp, fs * 0.9, C.mpl(C.INK))
 
     # Time panels, stacked on the right, sharing t; only the lowest shows the t ticks.
     x0 = split + 5.6 * em
