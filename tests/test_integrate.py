@@ -319,3 +319,22 @@ def test_property_euler_converges_at_first_order(u, v, r, psi0):
     if errors[0] < 1e-9:  # u = v = 0: only psi, which euler sums exactly
         return
     assert 1.8 < errors[0] / errors[1] < 2.2
+
+
+@pytest.mark.parametrize("top", [1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.25, 3.0])
+def test_sinc_matches_an_exact_rational_series(top):
+    """sinc(h) against sin(h)/h summed in exact rational arithmetic (20 terms, far past the
+    last bit), rounded once: within half an ulp plus the polynomial's own rounding (1 ulp),
+    whatever number of terms the magnitude lets it keep."""
+    from fractions import Fraction
+
+    from wheelsim.simulation.se2 import sinc
+
+    rng = np.random.default_rng(11)
+    h = rng.uniform(-top, top, 400)
+    h[0] = top
+    got = sinc(h)
+    for x, y in zip(h.tolist(), got.tolist()):
+        q = Fraction(x)
+        ref = float(sum(Fraction((-1) ** k, math.factorial(2 * k + 1)) * q ** (2 * k) for k in range(20)))
+        assert abs(y - ref) <= math.ulp(ref), (x, y, ref)

@@ -283,6 +283,8 @@ def _exact(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
     half, scale, loc, c, s, work = (np.empty((nb, m)) for _ in range(6))
     rot, disp = np.empty((nb, m), complex), np.empty((nb, m), complex)
     block = np.empty((nb, m, 3))  # poses of a block, copied out in one write
+    # u and v side by side in memory read as one complex u + i v, with no copy
+    uv = z[..., :2].view(complex)[..., 0] if z.strides[-1] == z.itemsize else None
     for k0 in starts:
         k1 = min(k0 + m, n)
         k = k1 - k0
@@ -299,9 +301,12 @@ def _exact(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
         psi.advance(cum[:, k])
         np.multiply(c_, scale_, out=rot_.real)            # rot = dt sinc(th/2) e^{i psi_m}
         np.multiply(s_, scale_, out=rot_.imag)
-        disp_.real[:] = z[:, k0:k1, 0]                    # u + i v
-        disp_.imag[:] = z[:, k0:k1, 1]
-        disp_ *= rot_
+        if uv is None:
+            disp_.real[:] = z[:, k0:k1, 0]                # u + i v
+            disp_.imag[:] = z[:, k0:k1, 1]
+            disp_ *= rot_
+        else:
+            np.multiply(uv[:, k0:k1], rot_, out=disp_)
         np.cumsum(disp_, axis=1, out=disp_)
         xs.apply(disp_.real, block[:, :k, 0])
         xs.advance(disp_[:, -1].real)

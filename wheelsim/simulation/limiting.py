@@ -134,6 +134,10 @@ def _within_speed(omega: np.ndarray, lim: Limits) -> bool:
     """True when no commanded wheel speed exceeds its max_speed (per-wheel extremes, no temporaries)."""
     if not lim.speed_limited or omega.size == 0:
         return True
+    # whole-array extremes first: contiguous reductions are ~20x faster than per-column ones
+    # (a column's max over (N, n) strides through memory), and they settle the common case
+    if max(float(np.max(omega)), -float(np.min(omega))) <= float(np.min(lim.max_speed)):
+        return True
     axes = tuple(range(omega.ndim - 1))
     return bool(np.all(np.max(omega, axis=axes) <= lim.max_speed) and np.all(-np.min(omega, axis=axes) <= lim.max_speed))
 

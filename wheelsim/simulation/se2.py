@@ -20,15 +20,32 @@ SINC_POLY_LIMIT = 0.25
 _SINC_COEFFS = tuple((-1) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
 
 
+def _first_term(top: float) -> int:
+    """Index into _SINC_COEFFS of the highest term that matters for |h| <= top.
+
+    Term k is h^(2k) / (2k+1)!. Terms below 2^-80 of the leading 1 are dropped: that is
+    2^-27 of the last bit, so the result is the full polynomial's bit for bit except in about
+    one step in 10^8 (a term of 2^-60 already changed one result in ~130).
+    """
+    needed = 1
+    while needed < len(_SINC_COEFFS) and top ** (2 * needed) / math.factorial(2 * needed + 1) >= 2.0 ** -80:
+        needed += 1
+    return len(_SINC_COEFFS) - needed
+
+
 def sinc(h: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """sin(h) / h elementwise (1 at h = 0), to the last bit. ``h`` in radians, any shape."""
     h = np.asarray(h, dtype=float)
     if out is None:
         out = np.empty_like(h)
-    if h.size and float(np.max(np.abs(h))) <= SINC_POLY_LIMIT:
+    top = float(max(np.max(h), -np.min(h))) if h.size else 0.0
+    if top <= SINC_POLY_LIMIT:
         z = np.multiply(h, h)
-        out.fill(_SINC_COEFFS[0])
-        for coeff in _SINC_COEFFS[1:]:
+        # only the terms that can reach the last bit at this |h|: a small step (r dt / 2 ~ 1e-3)
+        # needs 3 of the 8, and the polynomial is most of the exact integrator's elementwise work
+        coeffs = _SINC_COEFFS[_first_term(top):]
+        out.fill(coeffs[0])
+        for coeff in coeffs[1:]:
             out *= z
             out += coeff
         return out
