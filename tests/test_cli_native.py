@@ -110,3 +110,26 @@ def test_a_schedule_where_a_robot_belongs_and_the_reverse() -> None:
     assert table.returncode == 1 and "this looks like a CSV" in table.stderr
     for done in (swapped, reverse, table):
         assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+
+
+def test_each_command_loads_only_its_module_and_the_table_matches_what_registers() -> None:
+    """``wheelsim matrix`` imports the robot commands, not run's, follow's, the pictures' or
+    odometry's modules; and COMMANDS names, in help order, every command the modules register
+    (a command missing from it would still run, but import everything first)."""
+    probe = ("import sys; from wheelsim.cli import main\n"
+             "try:\n    main(['matrix', sys.argv[1]])\nexcept SystemExit:\n    pass\n"
+             "print(sorted(m for m in sys.modules if m.startswith('wheelsim.cli.')))")
+    out = subprocess.run([sys.executable, "-c", probe, str(ROBOTS / "mecanum.yaml")], capture_output=True,
+                         text=True, check=True, cwd=ROOT).stdout.splitlines()[-1]
+    loaded = set(eval(out))  # a printed list of module names
+    assert "wheelsim.cli.robot_commands" in loaded
+    assert not loaded & {f"wheelsim.cli.{m}" for m in ("run_command", "follow_command", "picture_commands",
+                                                        "odometry_commands", "bridge_commands")}
+    from wheelsim.cli import COMMANDS, app, register
+
+    register([])
+    registered = [(c.name or c.callback.__name__, c.callback.__module__.rsplit(".", 1)[-1])
+                  for c in app.registered_commands if c.callback is not None]
+    assert registered == list(COMMANDS.items())
+    listed = re.findall(r"^  (\w+) ", main("--help").stdout.split("Commands:")[1], flags=re.M)
+    assert listed == list(COMMANDS)

@@ -275,7 +275,7 @@ wheelsim_start.main()
 """
 
 
-@pytest.mark.parametrize("module", ["numpy", "pydantic", "typer", "wheelsim.cli.run_command", "wheelsim.kinematics.jacobian"])
+@pytest.mark.parametrize("module", ["numpy", "pydantic", "typer", "wheelsim.cli.robot_commands", "wheelsim.kinematics.jacobian"])
 def test_ctrl_c_while_starting_prints_no_traceback(module: str) -> None:
     """SIGINT while the package's imports load (numpy, pydantic, typer, the commands): one
     line, exit 130, no traceback. (A signal during the interpreter's own start-up, before

@@ -64,15 +64,39 @@ def _options(
     """
     common.QUIET[0] = quiet
 
-from . import (
-    bridge_commands,  # noqa: E402,F401  (export, import)
-    common,  # noqa: E402
-    follow_command,  # noqa: E402,F401  (registers follow)
-    odometry_commands,  # noqa: E402,F401  (odometry, drift, umbmark, calibrate)
-    picture_commands,  # noqa: E402,F401
-    robot_commands,  # noqa: E402,F401  (registers matrix, inverse, info, schema)
-    run_command,  # noqa: E402,F401
-)
+from . import common  # noqa: E402
+
+COMMANDS: dict[str, str] = {
+    "matrix": "robot_commands", "inverse": "robot_commands", "info": "robot_commands", "schema": "robot_commands",
+    "run": "run_command", "follow": "follow_command", "plot": "picture_commands", "animate": "picture_commands",
+    "odometry": "odometry_commands", "drift": "odometry_commands", "umbmark": "odometry_commands",
+    "calibrate": "odometry_commands", "export": "bridge_commands", "import": "bridge_commands",
+}
+"""Each command's module, in the order ``--help`` lists them (tests/test_cli_native.py checks it
+against what the modules register)."""
+
+
+def register(argv: list[str]) -> None:
+    """Import the module of the command ``argv`` names, or all of them (help, completion, a typo).
+
+    A command's module brings the library it calls (limits, pictures, odometry, bridges):
+    importing only the one asked for keeps ``wheelsim matrix`` near the cost of its
+    dependencies' imports, instead of everything's.
+    """
+    import importlib
+    import os
+
+    words = [a for a in argv if not a.startswith("-")]  # the global options take no values
+    completing = any(k.startswith("_WHEELSIM_COMPLETE") for k in os.environ)
+    if words and words[0] in COMMANDS and not completing:
+        importlib.import_module(f"{__name__}.{COMMANDS[words[0]]}")
+        return
+    for module in dict.fromkeys(COMMANDS.values()):
+        importlib.import_module(f"{__name__}.{module}")
+    order = list(COMMANDS)
+    app.registered_commands.sort(key=lambda c: order.index(c.name or c.callback.__name__)
+                                 if (c.name or getattr(c.callback, "__name__", "")) in order else len(order))
+
 
 INTERRUPTS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 """Signals that stop a command cleanly: temporary files removed, a line on stderr, exit 128 + signal."""
@@ -111,6 +135,7 @@ def main(argv: list[str] | None = None) -> None:
     common.WRITTEN.clear()
     common.QUIET[0] = False
     try:
+        register(sys.argv[1:] if argv is None else argv)
         app(args=argv, prog_name="wheelsim")
     except WheelsimError as exc:
         print(f"wheelsim: error: {in_cli_words(exc)}", file=sys.stderr)
