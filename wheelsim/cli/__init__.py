@@ -94,8 +94,12 @@ def register(argv: list[str]) -> None:
     for module in dict.fromkeys(COMMANDS.values()):
         importlib.import_module(f"{__name__}.{module}")
     order = list(COMMANDS)
-    app.registered_commands.sort(key=lambda c: order.index(c.name or c.callback.__name__)
-                                 if (c.name or getattr(c.callback, "__name__", "")) in order else len(order))
+
+    def rank(command: Any) -> int:
+        name = command.name or getattr(command.callback, "__name__", "")
+        return order.index(name) if name in order else len(order)
+
+    app.registered_commands.sort(key=rank)
 
 
 INTERRUPTS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
