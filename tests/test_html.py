@@ -208,3 +208,26 @@ def test_the_follow_page_draws_the_path_asked_for_and_plays_the_csv(tmp_path, br
         state = browser.execute_script(f"window.wheelsim.setFrame({k}); return window.wheelsim.state()")  # type: ignore[attr-defined]
         np.testing.assert_allclose([state["t"], state["x"], state["y"], state["psi"]], [rows.t[k], *rows.pose[k]],
                                    rtol=0, atol=1e-12)
+
+
+def test_the_page_shades_where_the_limits_changed_a_command(tmp_path, browser) -> None:
+    from tests.test_pictures import _limited_run
+    from wheelsim.pictures import colours as C
+
+    traj, robot = _limited_run()  # limited at t in [1, 2) and [3, 3.2) of a 4 s run
+    write_html(traj, robot, tmp_path / "l.html")
+    browser.get((tmp_path / "l.html").as_uri())  # type: ignore[attr-defined]
+    # the wheel panel's base canvas, one pixel row through its middle
+    row = browser.execute_script("""
+        const c = document.querySelector('#panels canvas'), g = c.getContext('2d');
+        return Array.from(g.getImageData(0, 60, c.width, 1).data);""")  # type: ignore[attr-defined]
+    px = np.array(row).reshape(-1, 4)[:, :3]
+    band = np.round(255 - C.LIMITED_ALPHA * (255 - np.array(C.LIMITED)))
+    yellow = np.all(np.abs(px - band) <= 4, axis=-1)
+    x_of = lambda t: 56 + t / 4.0 * (520 - 56 - 8)  # noqa: E731  (PL, PW - PR of the page)
+    inside = [x_of(t) for t in (1.1, 1.5, 1.9, 3.1)]
+    outside = [x_of(t) for t in (0.5, 2.5, 3.5)]
+    assert all(yellow[int(x) - 1: int(x) + 2].any() for x in inside), [px[int(x)] for x in inside]
+    assert not any(yellow[int(x) - 2: int(x) + 3].any() for x in outside)
+    text = browser.find_element("css selector", "#panels .legend").text  # type: ignore[attr-defined]
+    assert "limited" in text

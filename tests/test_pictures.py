@@ -506,10 +506,14 @@ def test_deuteranopia_simulation_merges_red_and_green_but_not_our_colours() -> N
                                              - C.deuteranopia(np.array(b)).astype(float)))
     # the old palette's spin colours (green 44,160,44 forward, red 214,39,40 backward) nearly merge
     assert seen((44, 160, 44), (214, 39, 40)) < 0.4 * np.linalg.norm(np.subtract((44, 160, 44), (214, 39, 40)))
-    meaning = [C.MOTION, C.SLIP, C.BODY_FILL, C.WHEEL, C.HEADING, C.PAPER, C.WHEEL_FREE]
+    meaning = [C.MOTION, C.SLIP, C.BODY_FILL, C.WHEEL, C.HEADING, C.PAPER, C.WHEEL_FREE, C.LIMITED]
     for i, a in enumerate(meaning):
         for b in meaning[i + 1:]:
             assert seen(a, b) > 45, (a, b)
+    # the limited band as drawn (yellow at LIMITED_ALPHA over the white panel) against the paper
+    # and the grey of the commands drawn on it
+    band = tuple(np.round(255 - C.LIMITED_ALPHA * (255 - np.array(C.LIMITED))).astype(int))
+    assert seen(band, C.PAPER) > 45 and seen(band, C.MUTED) > 45 and seen(band, C.GRID) > 45
 
 
 def _count(rgb: np.ndarray, colour: tuple[int, int, int]) -> int:
@@ -668,3 +672,66 @@ def test_a_batch_run_is_refused_with_the_way_to_draw_a_member(tmp_path) -> None:
     with pytest.raises(OutputError, match="member"):
         write_png(traj, robot, tmp_path / "b.png", size=(320, 200))
     write_png(traj.member(1), robot, tmp_path / "b.png", size=(320, 200))
+
+
+# -- where the motor limits acted (issue 11) ------------------------------------------------
+
+def _limited_run() -> tuple[Trajectory, object]:
+    """A run whose commands the limits changed at t in [1, 2) (wheel 0) and [3, 3.2) (wheel 2)."""
+    from dataclasses import replace
+
+    traj, robot = closed_form(MECANUM, [1.0, 1.0, 1.0, 1.0], T=4.0, dt=0.01)
+    omega = traj.omega.copy()
+    omega[100:200, 0] = 0.6   # clipped to a max_speed of 0.6
+    omega[300:320, 2] = 0.8
+    return replace(traj, omega=omega, command=traj.omega.copy()), robot
+
+
+def test_png_marks_where_the_limits_changed_a_command() -> None:
+    from wheelsim.pictures import colours as C
+    from wheelsim.pictures.plot import figure_png
+
+    traj, robot = _limited_run()
+    fig = figure_png(traj, robot, (800, 400))
+    omega = _right_panels(fig)[0]
+    bands = [p for p in omega.patches if np.allclose(p.get_facecolor()[:3], C.mpl(C.LIMITED))]
+    spans = sorted((p.get_x(), p.get_x() + p.get_width()) for p in bands)
+    np.testing.assert_allclose(spans, [(1.0, 2.0), (3.0, 3.2)], atol=1e-9)
+    # the command drawn beside the achieved speed where it was changed, and only there
+    cmd = [ln for ln in omega.get_lines() if np.allclose(ln.get_color(), C.mpl(C.MUTED))]
+    assert len(cmd) == 2
+    for line, (a, b) in zip(sorted(cmd, key=lambda ln: np.nanmin(np.where(np.isfinite(ln.get_ydata()),
+                                                                            ln.get_xdata(), np.nan))), spans):
+        x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata(), float)
+        shown = np.isfinite(y)
+        assert x[shown].min() == pytest.approx(a) and x[shown].max() == pytest.approx(b) and np.all(y[shown] == 1.0)
+    labels = [t.get_text() for t in omega.get_legend().get_texts()]
+    assert "limited" in labels and "commanded" in labels
+    # and a person sees it: the panel is yellow at t = 1.3 s and white at t = 0.3 s (between grid lines)
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(int)
+    (x_in, y0), (x_out, y1) = omega.transData.transform([(1.3, omega.get_ylim()[0]), (0.3, omega.get_ylim()[1])])
+    h = rgb.shape[0]
+    col = lambda x: rgb[int(h - y1) + 3: int(h - y0) - 3, int(x)]  # noqa: E731
+    band = np.round(255 - C.LIMITED_ALPHA * (255 - np.array(C.LIMITED)))
+    near = lambda px: np.all(np.abs(px - band) <= 3, axis=-1).mean()  # noqa: E731
+    assert near(col(x_in)) > 0.6 and near(col(x_out)) == 0.0
+    # a run the limits did not touch has no marks
+    plain, robot = closed_form(MECANUM, [1.0, 1.0, 1.0, 1.0], T=4.0, dt=0.01)
+    omega = _right_panels(figure_png(plain, robot, (800, 400)))[0]
+    assert not omega.patches and "limited" not in omega.get_title(loc="left")
+
+
+def test_limited_spans_merge_within_a_pixel_column_and_stay_bounded() -> None:
+    from wheelsim.pictures.plot import limited_spans
+
+    t = np.arange(100_001) * 0.001  # 100 s
+    every_other = (np.arange(100_001) % 2 == 0)
+    assert limited_spans(t, every_other, 400) == [(0.0, 100.0)]  # gaps of 1 ms, a column is 0.25 s
+    mask = np.zeros(100_001, bool)
+    mask[10_000:10_001] = True  # one step: still at least a column wide
+    mask[50_000:60_000] = True
+    spans = limited_spans(t, mask, 400)
+    assert spans[0] == pytest.approx((10.0, 10.25)) and spans[1] == pytest.approx((50.0, 60.0))
+    rng = np.random.default_rng(1)
+    assert len(limited_spans(t, rng.random(100_001) < 0.001, 400)) <= 200

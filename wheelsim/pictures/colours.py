@@ -5,6 +5,9 @@ colour blindness (tests/test_pictures.py checks the pairs under a simulated deut
 
 - blue: motion of the body: the path, the GIF's trail, a layout's push arrows.
 - vermillion: slip, and nothing else: a wheel that skids sideways or fights the others.
+- yellow: limited, and nothing else: a stretch of time where the motor limits (max_speed,
+  max_accel) changed a wheel's command, shaded like a highlighter behind the wheel-speed
+  panel (the command itself is drawn there as a thin grey line beside the achieved speed).
 - black and greys: ink: the body (light grey, dark edge), the wheels (dark grey tyres), the
   heading mark (black), text, ghosts (pale grey). Wheel identity is told by label and line
   style, never by colour; spin direction by the shape of the white arrow inside each tyre
@@ -21,6 +24,10 @@ MOTION = (0, 114, 178)
 """Okabe-Ito blue: the path, the trail, push arrows."""
 SLIP = (213, 94, 0)
 """Okabe-Ito vermillion: a skidding or fighting wheel (outline), slip in panels."""
+LIMITED = (240, 228, 66)
+"""Okabe-Ito yellow: where the motor limits changed a wheel's command (a band behind the wheel panel)."""
+LIMITED_ALPHA = 0.45
+"""The band's opacity over the white panel."""
 BODY_FILL = (222, 222, 222)
 BODY_EDGE = (64, 64, 64)
 WHEEL = (72, 72, 72)

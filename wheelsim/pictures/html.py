@@ -94,10 +94,28 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
     driven = [i for i, name in enumerate(fp.names) if name in col]
     panels: list[dict[str, object]] = []
     if driven:
-        om = traj.omega[:, [col[fp.names[i]] for i in driven]]
+        cols = [col[fp.names[i]] for i in driven]
+        om = traj.omega[:, cols]
         r_om = decimate.column_rows(t, om, PANEL_COLUMNS)
-        panels.append({"title": "wheel speeds", "unit": "rad/s", "style": drawstyle, "t": _round(t[r_om]),
-                       "series": [{"label": f"{i} {fp.names[i]}", "y": _round(om[r_om, j])} for j, i in enumerate(driven)]})
+        limited = plot.limited_rows(traj.omega, traj.command)
+        wheel_panel: dict[str, object] = {"title": "wheel speeds", "unit": "rad/s", "style": drawstyle}
+        series: list[dict[str, object]] = []
+        if limited is not None and traj.command is not None and limited.any():
+            # the commands the limits changed: their extremes kept too, shown only where limited
+            r_om = np.union1d(r_om, decimate.column_rows(t, traj.command, PANEL_COLUMNS))
+            wheel_panel["limited"] = [[float(f"{a:.9g}"), float(f"{b:.9g}")]
+                                      for a, b in plot.limited_spans(t, limited, PANEL_COLUMNS)]
+            for j, i in enumerate(driven):
+                mask = limited[r_om, cols[j]]
+                show = mask | np.r_[False, mask[:-1]]  # a held step needs its next row
+                cmd = np.where(show, traj.command[r_om, cols[j]], np.nan)
+                series.append({"label": f"{i} {fp.names[i]}", "y": _round(om[r_om, j]),
+                               "cmd": _round(cmd) if mask.any() else None})
+        else:
+            series = [{"label": f"{i} {fp.names[i]}", "y": _round(om[r_om, j])} for j, i in enumerate(driven)]
+        wheel_panel["t"] = _round(t[r_om])
+        wheel_panel["series"] = series
+        panels.append(wheel_panel)
     r_tw = decimate.column_rows(t, traj.twist, PANEL_COLUMNS)
     panels.append({"title": "body velocity", "unit": "m/s", "style": drawstyle, "t": _round(t[r_tw]),
                    "series": [{"label": "u forward", "y": _round(traj.twist[r_tw, 0])},
@@ -134,7 +152,8 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
         "colours": {k: C.css(v) for k, v in {
             "motion": C.MOTION, "slip": C.SLIP, "body": C.BODY_FILL, "edge": C.BODY_EDGE, "wheel": C.WHEEL,
             "free": C.WHEEL_FREE, "stripe": C.STRIPE, "spin": C.SPIN, "heading": C.HEADING, "ghost": C.GHOST,
-            "ink": C.INK, "muted": C.MUTED, "paper": C.PAPER, "grid": C.GRID}.items()},
+            "ink": C.INK, "muted": C.MUTED, "paper": C.PAPER, "grid": C.GRID, "limited": C.LIMITED}.items()},
+        "limited_alpha": C.LIMITED_ALPHA,
     }
     if reference is not None and len(reference):
         ref = np.asarray(reference, float)[:, :2]
@@ -256,11 +275,11 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     const [x0, y1] = toWorld(0, 0), [x1, y0] = toWorld(W, H);
     const step = niceStep(Math.max(x1 - x0, y1 - y0), 8);
     g.strokeStyle = K.grid; g.lineWidth = 1; g.fillStyle = K.muted; g.font = "11px sans-serif";
-    for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) {
+    for (let i = Math.ceil(x0 / step); i * step <= x1; i++) { const x = i * step;  // multiples, not sums: 0 stays 0
       const [px] = toPixel(x, 0); g.beginPath(); g.moveTo(px, 0); g.lineTo(px, H); g.stroke();
       if (px > 30) g.fillText(+x.toPrecision(6) + "", px + 2, H - 4);
     }
-    for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) {
+    for (let i = Math.ceil(y0 / step); i * step <= y1; i++) { const y = i * step;
       const [, py] = toPixel(0, y); g.beginPath(); g.moveTo(0, py); g.lineTo(W, py); g.stroke();
       if (py < H - 18) g.fillText(+y.toPrecision(6) + "", 2, py - 2);  // clear of the x labels
     }
@@ -336,6 +355,10 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     wrap.appendChild(base); wrap.appendChild(cur); panelBox.appendChild(wrap);
     let lo = 0, hi = 0;
     for (const sr of p.series) for (const v of sr.y) if (v !== null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    // commands the limits changed stay in view unless far beyond what the wheels did
+    const top = Math.max(Math.abs(lo), Math.abs(hi), 0.1);
+    for (const sr of p.series) for (const v of (sr.cmd || [])) if (v !== null && Math.abs(v) <= 3 * top) {
+      lo = Math.min(lo, v); hi = Math.max(hi, v); }
     const pad = Math.max(hi - lo, 0.1) * 0.12; lo -= pad; hi += pad;
     const t0 = F.t[0], t1 = F.t[nF - 1] > t0 ? F.t[nF - 1] : t0 + 1;
     const X = t => PL + (t - t0) / (t1 - t0) * (PW - PL - PR);
@@ -344,23 +367,31 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     g.fillStyle = K.paper; g.fillRect(0, 0, PW, PH);
     g.strokeStyle = K.grid; g.strokeRect(PL, PT, PW - PL - PR, PH - PT - PB);
     g.fillStyle = K.ink; g.font = "12px sans-serif"; g.fillText(p.title + " [" + p.unit + "]", PL, 13);
+    // yellow bands: where the motor limits changed a command (behind the grid and the lines)
+    g.save(); g.fillStyle = K.limited; g.globalAlpha = D.limited_alpha;
+    for (const [a, b] of (p.limited || [])) g.fillRect(X(a), PT, Math.max(1, X(b) - X(a)), PH - PT - PB);
+    g.restore();
     g.fillStyle = K.muted; g.font = "10px sans-serif";
     const vs = niceStep(hi - lo, 4);
-    for (let v = Math.ceil(lo / vs) * vs; v <= hi; v += vs) {
+    for (let i = Math.ceil(lo / vs); i * vs <= hi; i++) { const v = i * vs;
       g.strokeStyle = K.grid; g.beginPath(); g.moveTo(PL, Y(v)); g.lineTo(PW - PR, Y(v)); g.stroke();
       g.fillText(+v.toPrecision(4) + "", 4, Y(v) + 3);
     }
     const ts = niceStep(t1 - t0, 6);
     g.textAlign = "center";
-    for (let t = Math.ceil(t0 / ts) * ts; t <= t1; t += ts) g.fillText(+t.toPrecision(6) + "", Math.min(X(t), PW - 16), PH - 6);
+    for (let i = Math.ceil(t0 / ts); i * ts <= t1; i++) {
+      const t = i * ts; g.fillText(+t.toPrecision(6) + "", Math.min(X(t), PW - 16), PH - 6);
+    }
     g.textAlign = "start";
     // equal series are one line labelled with every name
     const groups = [];
     p.series.forEach(sr => {
       const same = groups.find(gr => gr.y.length === sr.y.length &&
         gr.y.every((v, i) => Math.abs(v - sr.y[i]) <= 1e-9 * Math.max(1, Math.abs(v))));
-      if (same) same.label += " = " + sr.label; else groups.push({ label: sr.label, y: sr.y });
+      if (same) { same.label += " = " + sr.label; same.cmds.push(sr.cmd); }
+      else groups.push({ label: sr.label, y: sr.y, cmds: [sr.cmd] });
     });
+    const clip = (y) => Math.max(PT, Math.min(PH - PB, y));
     const legend = document.createElement("div"); legend.className = "legend";
     groups.forEach((gr, j) => {
       g.save(); g.strokeStyle = K.ink; g.lineWidth = 1.3; g.setLineDash(dashes[j % dashes.length]);
@@ -371,6 +402,19 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
         else { if (p.style === "step") g.lineTo(x, Y(gr.y[i - 1] === null ? 0 : gr.y[i - 1])); g.lineTo(x, y); }
       }
       g.stroke(); g.restore();
+      // the command, thin and grey in the wheel's dash, where the limits changed it
+      for (const cmd of gr.cmds) {
+        if (!cmd) continue;
+        g.save(); g.strokeStyle = K.muted; g.lineWidth = 1; g.setLineDash(dashes[j % dashes.length]);
+        g.beginPath(); let on = false;
+        for (let i = 0; i < p.t.length; i++) {
+          if (cmd[i] === null) { on = false; continue; }
+          const x = X(p.t[i]), y = clip(Y(cmd[i]));
+          if (!on) { g.moveTo(x, y); on = true; }
+          else { if (p.style === "step") g.lineTo(x, clip(Y(cmd[i - 1]))); g.lineTo(x, y); }
+        }
+        g.stroke(); g.restore();
+      }
       // the key sits under the panel, never over its lines
       const item = document.createElement("span");
       const ns = "http://www.w3.org/2000/svg", svg = document.createElementNS(ns, "svg"), ln = document.createElementNS(ns, "line");
@@ -381,6 +425,13 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
       svg.appendChild(ln); item.appendChild(svg); item.appendChild(document.createTextNode(" " + gr.label));
       legend.appendChild(item);
     });
+    if (p.limited && p.limited.length) {
+      const item = document.createElement("span");
+      item.innerHTML = '<span style="display:inline-block;width:22px;height:9px;background:' + K.limited +
+        ';opacity:' + D.limited_alpha + '"></span> limited: the motor limits changed the command ' +
+        '(<span style="color:' + K.muted + '">thin grey</span>)';
+      legend.appendChild(item);
+    }
     panelBox.appendChild(legend);
     return { cur, X };
   });

@@ -314,8 +314,68 @@ def _series(ax: Axes, t: np.ndarray, values: np.ndarray, labels: list[str], *, d
                 drawstyle=drawstyle, marker=marker or None, markersize=3.5 * lw,
                 markevery=(n / max(1, len(groups)) * 0.1 + 0.02, 0.1) if marker else None)
     _pad_limits(ax, values)
+    _legend(ax, fontsize, legend_x)
+
+
+def _legend(ax: Axes, fontsize: float, legend_x: float) -> None:
+    """The panel's key, outside it on the right, every labelled line and band."""
     ax.legend(fontsize=fontsize * 0.8, loc="upper left", bbox_to_anchor=(legend_x, 1.0), frameon=False,
               borderaxespad=0.0, handlelength=2.6)
+
+
+def limited_rows(omega: np.ndarray, command: np.ndarray | None) -> np.ndarray | None:
+    """(N+1, n) bool: where the motor limits changed wheel j's command (omega differs from it),
+    or None for a run the limits did not touch. Computed in chunks (no (N+1, n) float temporary)."""
+    if command is None or not omega.size:
+        return None
+    out = np.zeros(omega.shape, bool)
+    for start in range(0, len(omega), decimate.CHUNK):
+        c, w = command[start: start + decimate.CHUNK], omega[start: start + decimate.CHUNK]
+        # clipped and slewed values differ from the command by far more than round-off
+        out[start: start + decimate.CHUNK] = np.abs(c - w) > 1e-9 * np.maximum(1.0, np.abs(c))
+    return out
+
+
+def limited_spans(t: np.ndarray, limited: np.ndarray, columns: int) -> list[tuple[float, float]]:
+    """Time spans (s) where any wheel was limited, merged where closer than one of ``columns`` pixel columns.
+
+    Row k limited marks [t_k, t_k+1] (the step it applies over; the last row a point). At
+    most about ``columns`` / 2 spans, however long the run, each at least a column wide.
+    """
+    rows = limited.any(axis=1) if limited.ndim == 2 else limited
+    if not rows.any():
+        return []
+    edges = np.flatnonzero(np.diff(np.r_[np.int8(0), rows.astype(np.int8), np.int8(0)]))
+    first, last = edges[0::2], edges[1::2] - 1  # runs of limited rows, inclusive
+    t0 = t[first]
+    t1 = t[np.minimum(last + 1, len(t) - 1)]
+    col = (float(t[-1] - t[0]) / max(1, columns)) if len(t) > 1 else 0.0
+    keep = np.r_[True, t0[1:] - t1[:-1] >= col]  # a gap narrower than a column joins its neighbours
+    starts = t0[keep]
+    ends = t1[np.r_[keep[1:], True]]
+    ends = np.maximum(ends, starts + col)  # a single limited step still shows
+    return list(zip(starts.tolist(), ends.tolist(), strict=True))
+
+
+def _limited_marks(ax: Axes, t: np.ndarray, rows: np.ndarray, command: np.ndarray, limited: np.ndarray,
+                   order: list[int], groups: list[list[int]], columns: int, lw: float, drawstyle: str) -> None:
+    """Shade where the limits acted (yellow) and draw each limited wheel's command thin and grey
+    there, in its wheel's line style; ``rows`` are the decimated rows, ``order`` the columns drawn."""
+    for k, (a, b) in enumerate(limited_spans(t, limited, columns)):
+        ax.axvspan(a, b, facecolor=C.mpl(C.LIMITED), alpha=C.LIMITED_ALPHA, edgecolor="none", zorder=0.2,
+                   label="limited" if k == 0 else None)
+    drawn = False
+    for n, g in enumerate(groups):
+        for j in (order[i] for i in g):
+            mask = limited[rows, j]
+            if not mask.any():
+                continue
+            # a held step from row k to k+1 needs both ends: show the command up to the next row
+            show = mask | np.r_[False, mask[:-1]]
+            y = np.where(show, command[rows, j], np.nan)
+            ax.plot(t[rows], y, color=C.mpl(C.MUTED), linewidth=1.0 * lw, linestyle=C.LINESTYLES[n % 4],
+                    drawstyle=drawstyle, zorder=1.8, label=None if drawn else "commanded")  # above the grid (1.5)
+            drawn = True
 
 
 def _pad_limits(ax: Axes, values: np.ndarray) -> None:
@@ -444,11 +504,25 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
         r_om = decimate.column_rows(t, traj.omega, cols)
         col = {name: j for j, name in enumerate(traj.wheels)}
         order = [i for i, name in enumerate(fp.names) if name in col]
-        _series(ws, t[r_om], traj.omega[r_om][:, [col[fp.names[i]] for i in order]], [labels_w[i] for i in order],
+        columns = [col[fp.names[i]] for i in order]
+        shown = traj.omega[r_om][:, columns]
+        _series(ws, t[r_om], shown, [labels_w[i] for i in order],
                 drawstyle=drawstyle, lw=lw, fontsize=fs, legend_x=legend_x)
+        limited = limited_rows(traj.omega, traj.command)
+        if limited is not None and traj.command is not None and limited.any():
+            r_cmd = np.union1d(r_om, decimate.column_rows(t, traj.command, cols))
+            _limited_marks(ws, t, r_cmd, traj.command, limited, columns, _group_equal(shown), cols, lw, drawstyle)
+            asked = traj.command[r_cmd][:, columns]
+            top = float(np.max(np.abs(shown))) if shown.size else 0.0
+            if np.all(np.isfinite(asked)) and float(np.max(np.abs(asked))) <= 3.0 * max(top, 0.1):
+                _pad_limits(ws, np.vstack([shown, asked]))  # commands in view unless far beyond the limits
+            _legend(ws, fs, legend_x)
+            ws.set_title("wheel speeds; yellow: the motor limits changed the command (thin grey)", fontsize=fs,
+                         loc="left")
     ws.set_ylabel("omega [rad/s]", fontsize=fs)
-    ws.set_title("wheel speeds" + ("" if drawstyle == "steps-post" else " (interpolated linearly)"), fontsize=fs,
-                 loc="left")
+    if not ws.get_title(loc="left"):
+        ws.set_title("wheel speeds" + ("" if drawstyle == "steps-post" else " (interpolated linearly)"), fontsize=fs,
+                     loc="left")
     r_tw = decimate.column_rows(t, traj.twist, cols)
     _series(axes["uv"], t[r_tw], traj.twist[r_tw][:, :2], ["u forward", "v left"], drawstyle=drawstyle, lw=lw,
             fontsize=fs, legend_x=legend_x)
