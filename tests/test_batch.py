@@ -116,3 +116,21 @@ def test_batch_refuses_misuse(mecanum, differential) -> None:
         from wheelsim.output.csvfile import write_csv
 
         write_csv(simulate(batch, omega=[1, 1, 1, 1], duration=1), "/tmp/never-written.csv")
+
+
+@pytest.mark.parametrize("method", ["exact", "euler", "rk4"])
+def test_batch_larger_than_one_integration_group(mecanum, method: str) -> None:
+    """A batch bigger than the integrator's member group (GROUP) runs group by group: the
+    members on both sides of each group boundary still equal their own runs."""
+    from wheelsim.simulation.integrate import GROUP
+
+    size = 2 * GROUP + 3
+    rng = np.random.default_rng(5)
+    base = mecanum.arrays()
+    batch = RobotBatch.of(mecanum, size, a=base.a * (1 + 0.01 * rng.standard_normal((size, 4))))
+    omega = rng.uniform(-2.0, 2.0, size=(size, 7, 4))
+    initial = rng.uniform(-1.0, 1.0, size=(size, 3))
+    traj = simulate(batch, omega=omega, dt=0.1, integrator=method, initial=initial)
+    for i in (0, GROUP - 1, GROUP, 2 * GROUP, size - 1):
+        own = simulate(batch[i], omega=omega[i], dt=0.1, integrator=method, initial=initial[i])
+        np.testing.assert_allclose(traj.pose[i], own.pose, rtol=0, atol=1e-12)

@@ -43,6 +43,7 @@ Headings within a block are summed with a vectorised compensated (TwoSum) cumula
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -92,13 +93,14 @@ def integrate(
                               "vary linearly between steps", source="method",
                               hint="use method rk4, or hold each row's speeds (interp hold)")
         start, end = z[:, :-1], z[:, 1:]
-        out = _euler(start, h, eta0) if method == "euler" else _rk4(start, end, h, eta0)
+        out = _by_groups(_euler, (start,), h, eta0) if method == "euler" else \
+            _by_groups(_rk4, (start, end), h, eta0)
     elif method == "exact":
-        out = _exact(z, h, eta0)
+        out = _by_groups(_exact, (z,), h, eta0)
     elif method == "euler":
-        out = _euler(z, h, eta0)
+        out = _by_groups(_euler, (z,), h, eta0)
     else:
-        out = _rk4(z, z, h, eta0)
+        out = _by_groups(_rk4, (z, z), h, eta0)
     return out[0] if single else out
 
 
@@ -221,6 +223,24 @@ class _Sum:
         self.hi, self.lo = s, self.lo + err
 
 
+GROUP = CHUNK // 64
+"""Most robots integrated side by side: a larger batch goes group by group, so a block's
+buffers (members x steps) stay at CHUNK numbers with 64 steps per row instead of growing
+with B (B = 1e4 x N = 1e3: 1.4 s in one group, 0.84 s in groups of 512, 1.1 s of 2048)."""
+
+
+def _by_groups(scheme: Callable[..., np.ndarray], twists: tuple[np.ndarray, ...], h: float,
+               eta0: np.ndarray) -> np.ndarray:
+    """Run ``scheme(*twists, h, eta0, out)`` on members in groups of GROUP into one (B, N+1, 3)."""
+    nb, n = twists[0].shape[0], twists[0].shape[1]
+    out = np.empty((nb, n + 1, 3))
+    for g0 in range(0, nb, GROUP):
+        g = slice(g0, min(g0 + GROUP, nb))
+        sliced: dict[int, np.ndarray] = {}  # one slice per distinct array: rk4 of held twists passes z twice
+        scheme(*(sliced.setdefault(id(z), z[g]) for z in twists), h, eta0[g], out[g])
+    return out
+
+
 def _blocks(batch: int, n: int) -> tuple[int, range]:
     """Steps per block m for B robots (B m ~ CHUNK numbers), and the block starts."""
     m = max(MIN_BLOCK, CHUNK // max(batch, 1))
@@ -268,14 +288,13 @@ def _turn(local: np.ndarray, base: _Sum, c: np.ndarray, s: np.ndarray, work: np.
     s += local                     # sin(b + l) = cb sl + sb cl
 
 
-def _exact(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
+def _exact(z: np.ndarray, h: float, eta0: np.ndarray, out: np.ndarray) -> np.ndarray:
     """Held twists (B, N, 3) -> poses (B, N+1, 3), one SE(2) exponential per step.
 
     In complex form the step's ground displacement is ``dt sinc(th/2) e^{i psi_m} (u + i v)``;
     a complex product and one complex cumulative sum do x and y together.
     """
     nb, n = z.shape[0], z.shape[1]
-    out = np.empty((nb, n + 1, 3))
     out[:, 0] = eta0
     psi, xs, ys = _Sum(eta0[:, 2]), _Sum(eta0[:, 0]), _Sum(eta0[:, 1])
     m, starts = _blocks(nb, n)
@@ -316,14 +335,13 @@ def _exact(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
     return out
 
 
-def _euler(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
+def _euler(z: np.ndarray, h: float, eta0: np.ndarray, out: np.ndarray) -> np.ndarray:
     """The seed's loop: each sum is sequential, left to right, exactly as the loop adds.
 
     ``x[k+1] = x[k] + dt * (cos(psi[k]) u - sin(psi[k]) v)`` is a cumulative sum of the
     terms after the first is added to the running value, so blocks continue bit for bit.
     """
     nb, n = z.shape[0], z.shape[1]
-    out = np.empty((nb, n + 1, 3))
     out[:, 0] = eta0
     m, starts = _blocks(nb, n)
     c, s, d, tmp = (np.empty((nb, m)) for _ in range(4))
@@ -355,7 +373,7 @@ def _euler(z: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
     return out
 
 
-def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarray:
+def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray, out: np.ndarray) -> np.ndarray:
     """RK4 for eta' = J(psi) zeta(t), zeta linear over each step from z0[:, k] to z1[:, k].
 
     Stages: zeta at t_k, t_k + h/2 (the mean of the ends), t_k + h. Heading stages
@@ -364,7 +382,6 @@ def _rk4(z0: np.ndarray, z1: np.ndarray, h: float, eta0: np.ndarray) -> np.ndarr
     """
     nb, n = z0.shape[0], z0.shape[1]
     held = z0 is z1
-    out = np.empty((nb, n + 1, 3))
     out[:, 0] = eta0
     psi, xs, ys = _Sum(eta0[:, 2]), _Sum(eta0[:, 0]), _Sum(eta0[:, 1])
     m, starts = _blocks(nb, n)
