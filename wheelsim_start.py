@@ -8,6 +8,7 @@ its own. This module imports nothing of wheelsim's at load time.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 
@@ -20,6 +21,11 @@ def main() -> None:
     """Run the command line; an interruption while it loads ends quietly (exit 128 + signal)."""
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _stop)
+    # pydantic looks for plugins (observability hooks) by scanning every installed package's
+    # entry points when the first model is built: 5-9 ms with the test venv's 74 packages,
+    # more in a big environment, for hooks the command line never uses. Set
+    # PYDANTIC_DISABLE_PLUGINS= (empty) to have them loaded.
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     try:
         from wheelsim.cli import main as cli_main
     except KeyboardInterrupt as exc:

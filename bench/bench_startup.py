@@ -26,6 +26,9 @@ def best(command: list[str]) -> float:
 
 
 def main() -> None:
+    # an installed wheelsim has its bytecode compiled (pip does it); this checkout may not, when
+    # PYTHONDONTWRITEBYTECODE is set, and compiling 70 modules per run is not start-up
+    subprocess.run([sys.executable, "-m", "compileall", "-q", "wheelsim", "wheelsim_start.py"], cwd=ROOT, check=True)
     # pydantic imports its model machinery lazily: ``import pydantic`` alone loads little,
     # so the baseline imports what a model needs (BaseModel, Field), as wheelsim does.
     deps = best([sys.executable, "-c", "import numpy, yaml, typer; from pydantic import BaseModel, Field"])
@@ -35,7 +38,7 @@ def main() -> None:
         [sys.executable, "-c", "import sys; from wheelsim.cli import main; sys.argv=['wheelsim','matrix',"
          "'robots/mecanum.yaml']\ntry: main()\nexcept SystemExit: pass\nprint('matplotlib' in sys.modules, file=sys.stderr)"],
         cwd=ROOT, capture_output=True, text=True)
-    print(f"start-up, best of {REPEAT} runs")
+    print(f"start-up, best of {REPEAT} runs (bytecode compiled, as an installed package has it)")
     print(f"  import numpy, yaml, typer, pydantic.BaseModel {deps * 1000:7.1f} ms")
     print(f"  wheelsim matrix robots/mecanum.yaml   {matrix * 1000:7.1f} ms  ({matrix / deps:.2f}x the imports)")
     print(f"  wheelsim info robots/mecanum.yaml     {info * 1000:7.1f} ms  ({info / deps:.2f}x the imports)")
