@@ -9,11 +9,17 @@ the radii and wheel positions. It times, best of ``--repeat``, in this one proce
 - ``drift``: the whole study (perturbed robots, slip and encoder draws, truth and odometry
   integrated, moments accumulated) for ``--runs`` x ``--steps``, single-threaded;
 - ``batch simulation``: the true robots' noise-free motion alone (forward maps and exact
-  integration of the same runs, block by block), the floor a study cannot go below;
+  integration of the same runs, in calls of as many rows as the study's, its fastest), the
+  floor a study cannot go below: a study integrates twice (truth and odometry) and draws
+  slip and encoder noise on top;
 - ``simulate(batch)``: ``wheelsim.simulate`` of a RobotBatch of the same size, when the core's
   batched simulate exists (block by block, 1000 robots at a time);
 - ``--workers 2``: ``--dask-runs`` runs on a 2-process LocalCluster (cluster start included)
-  against the same runs in this process.
+  against the same runs in this process, best of ``--dask-repeat`` (needs dask.distributed,
+  the ``wheelsim[dask]`` extra; without it the bench says so and skips this part).
+
+The machine's load average is printed before and after: on a shared machine the numbers are
+only as good as the quiet they were measured in.
 """
 
 from __future__ import annotations
@@ -36,8 +42,8 @@ sys.path.insert(0, ROOT)
 
 from wheelsim.model.robotfile import load_robot  # noqa: E402
 from wheelsim.odometry.batchmotion import forward_maps  # noqa: E402
-from wheelsim.odometry.distribute import run_study  # noqa: E402
-from wheelsim.odometry.drift import Study, blocks_of  # noqa: E402
+from wheelsim.odometry.distribute import INSTALL_HINT, run_study  # noqa: E402
+from wheelsim.odometry.drift import Study, blocks_of, sub_batch  # noqa: E402
 from wheelsim.odometry.errorfile import parse_errors  # noqa: E402
 from wheelsim.odometry.perturb import draw_block  # noqa: E402
 from wheelsim.simulation.integrate import integrate  # noqa: E402
@@ -48,6 +54,15 @@ wheels:
 encoders: {ticks_per_rev: 4096, noise: 0.5}
 slip: {k: 1.0e-4}
 """
+
+
+def load() -> str:
+    """The 1, 5 and 15 minute load averages (Linux), or a dash."""
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "-"
 
 
 def best(fn: Callable[[], object], repeat: int) -> float:
@@ -64,7 +79,8 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=10_000)
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--dask-runs", type=int, default=100_000)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--dask-repeat", type=int, default=1)
     ap.add_argument("--no-dask", action="store_true")
     args = ap.parse_args()
     robot = load_robot(os.path.join(ROOT, "robots", "differential.yaml"))
@@ -73,15 +89,17 @@ def main() -> None:
     dphi = np.tile([1.0 * dt, 1.2 * dt], (args.steps, 1))
     study = Study(robot, tol, 1, dphi, dt)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-          f"numpy {np.__version__}")
+          f"numpy {np.__version__}; load average {load()}")
     print(f"drift of robots/differential.yaml: {args.runs:,} runs x {args.steps:,} steps, slip + encoder noise "
           "every step, one core")
 
+    rows = 2 * sub_batch(study)  # the study integrates truth and odometry rows of a sub-batch in one call
+
     def batch_alone() -> None:
         for b, size in blocks_of(args.runs):
-            params = draw_block(robot, tol, 1, b, size)
-            integrate(np.matmul(np.broadcast_to(dphi, (size,) + dphi.shape), forward_maps(robot, params)
-                                .transpose(0, 2, 1)), 1.0, study.initial)
+            W = forward_maps(robot, draw_block(robot, tol, 1, b, size)).transpose(0, 2, 1)
+            for r0 in range(0, size, rows):
+                integrate(np.matmul(dphi, W[r0:r0 + rows]), 1.0, study.initial)
 
     t_drift = best(lambda: run_study(study, args.runs), args.repeat)
     t_batch = best(batch_alone, args.repeat)
@@ -105,13 +123,20 @@ def main() -> None:
               f"drift / simulate(batch) = {t_drift / t_core:.2f}")
     except Exception as exc:  # the core's batched simulate may not exist yet: say so, measure the rest
         print(f"  simulate(batch)      not measured ({type(exc).__name__}: {str(exc)[:80]})")
+    print(f"  load average {load()}")
     if args.no_dask:
         return
     print(f"--workers 2 against one process, {args.dask_runs:,} runs x {args.steps:,} steps:")
-    t_one = best(lambda: run_study(study, args.dask_runs), 1)
-    t_two = best(lambda: run_study(study, args.dask_runs, workers=2), 1)
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        print(f"  --workers 2          not measured: dask.distributed is not installed ({INSTALL_HINT})")
+        return
+    t_one = best(lambda: run_study(study, args.dask_runs), args.dask_repeat)
+    t_two = best(lambda: run_study(study, args.dask_runs, workers=2), args.dask_repeat)
     print(f"  one process          {t_one:7.2f} s")
     print(f"  --workers 2          {t_two:7.2f} s   (LocalCluster start included)   speed-up {t_one / t_two:.2f}x")
+    print(f"  load average {load()}")
 
 
 if __name__ == "__main__":

@@ -19,9 +19,11 @@ from PIL import Image
 
 from tests.cli_helpers import ROBOTS
 from tests.test_odometry_inputs import assert_refused, run_main
+from wheelsim import simulate
 from wheelsim.model.robotfile import load_robot, parse_robot
-from wheelsim.odometry.drift import Study, blocks_of, combine, run_blocks
+from wheelsim.odometry.drift import Study, blocks_of, combine, run_blocks, sub_batch
 from wheelsim.odometry.errorfile import parse_errors
+from wheelsim.odometry.perturb import ENCODERS, SLIP, generator, perturb
 from wheelsim.odometry.propagate import predicted_covariance
 
 TRACK, RADIUS = 0.5, 0.1
@@ -94,6 +96,42 @@ def test_same_seed_same_numbers_whatever_the_chunking() -> None:
     assert np.array_equal(fewer.final_truth, whole.final_truth[:1200])
     other = combine(run_blocks(Study(study.robot, study.tol, 4, study.dphi, 0.01), blocks))
     assert not np.array_equal(other.final_truth, whole.final_truth)
+
+
+def test_every_run_is_its_true_robot_simulated_alone() -> None:
+    """The batched study (sub-batches, one integrator call for truth and odometry, the last
+    sub-batch short) against a second method built from the documented model and streams:
+    each run's true robot (wheelsim.perturb) simulated alone by wheelsim.simulate on its
+    rolled wheel angles, the odometry by simulate of the nominal robot on its readings, and
+    the moments by numpy."""
+    tol = parse_errors("slip: {k: 1.0e-4}\nencoders: {ticks_per_rev: 512, noise: 0.7}\n"
+                       "wheels: {all: {a: 0.001, dy: 0.002}}\n").resolve(DIFF)
+    steps, dt, runs, seed = 3000, 0.01, 12, 6
+    k = np.arange(steps)
+    dphi = np.stack([0.02 + 0.01 * np.sin(k / 50), np.full(steps, 0.025)], axis=1)
+    study = Study(DIFF, tol, seed, dphi, dt)
+    assert runs % sub_batch(study) != 0 and runs > sub_batch(study)   # several sub-batches, the last one short
+    m = combine(run_blocks(study, blocks_of(runs)))
+    true_robots = perturb(DIFF, tol, runs, seed)
+    slip = generator(seed, 0, SLIP).standard_normal((runs, 2, steps))      # run by run, wheel by wheel
+    enc = generator(seed, 0, ENCODERS).standard_normal((runs, 2, steps + 1))
+    tick = 2 * math.pi / 512
+    angle = np.vstack([np.zeros((1, 2)), np.cumsum(dphi, axis=0)]).T      # (2, N+1) rad
+    truth, odometry = np.empty((runs, steps + 1, 3)), np.empty((runs, steps + 1, 3))
+    for i in range(runs):
+        robot = true_robots[i]
+        radii = np.array([w.a for w in robot.wheels])[:, None]
+        rolled = dphi.T + slip[i] * np.sqrt(1.0e-4 * np.abs(dphi.T) / radii)  # ground slip k |a dphi|, in angle
+        truth[i] = simulate(robot, omega=rolled.T / dt, dt=dt).pose
+        read = np.diff(np.floor(angle / tick + 0.7 * enc[i]), axis=1) * tick
+        odometry[i] = simulate(DIFF, omega=read.T / dt, dt=dt).pose
+    error = odometry - truth
+    assert np.allclose(m.final_truth, truth[:, -1], rtol=0, atol=1e-12)
+    assert np.allclose(m.final_odometry, odometry[:, -1], rtol=0, atol=1e-12)
+    assert np.allclose(m.odometry_mean, odometry.mean(axis=0), rtol=0, atol=1e-12)
+    assert np.allclose(m.error_mean, error.mean(axis=0), rtol=0, atol=1e-13)
+    for j in (1, steps // 3, steps):
+        assert np.allclose(m.cov[j], np.cov(error[:, j].T), rtol=1e-8, atol=1e-18), j
 
 
 def test_drift_command_writes_what_design_says(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -14,6 +14,10 @@ from ..errors import OptionError
 from .drift import Moments, Study, blocks_of, combine, run_blocks
 
 INSTALL_HINT = "install the optional extra: pip install 'wheelsim[dask]' (dask.distributed)"
+TASK_RUN_STEPS = 2_000_000
+"""Run-steps per task, about a quarter of a second of one core: small enough that the
+workers finish together (a slow one holds up the end by one task), large enough that Dask's
+per-task cost (a few ms) stays in the noise."""
 
 
 def _dask() -> Any:
@@ -60,16 +64,32 @@ def run_study(study: Study, runs: int, workers: int | None = None, scheduler: st
                               hint="give its address, e.g. tcp://127.0.0.1:8786") from None
         with client:
             return _on(client, study, blocks, max(1, len(client.scheduler_info().get("workers", {}))))
-    with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                  dashboard_address=":0", silence_logs=40) as cluster, \
-            distributed.Client(cluster) as client:
+    with _start_method():
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=":0", silence_logs=40)
+    with cluster, distributed.Client(cluster) as client:
         return _on(client, study, blocks, int(workers or 1))
+
+
+def _start_method() -> Any:
+    """Dask configuration under which a local cluster's worker processes start by forkserver
+    where the platform has it: a clean single-threaded server that has imported Dask once
+    forks each worker, which starts and stops in a fraction of the time of a fresh
+    interpreter per worker (spawn, Dask's default), the fixed cost of every ``workers`` study."""
+    import multiprocessing
+
+    import dask
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return dask.config.set({})
+    return dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"})
 
 
 def _on(client: Any, study: Study, blocks: list[tuple[int, int]], workers: int) -> Moments:
     shared = client.scatter(study, broadcast=True)
-    # a few chunks per worker, so a slow worker does not hold up the end
-    pieces = chunks(blocks, 2 * workers)
+    # many tasks per worker, so that none waits for a slow one at the end
+    work = sum(size for _, size in blocks) * study.steps
+    pieces = chunks(blocks, max(2 * workers, work // TASK_RUN_STEPS))
     futures = client.map(run_blocks, [shared] * len(pieces), pieces, pure=False)
     parts = [moment for result in client.gather(futures) for moment in result]
     return combine(parts)

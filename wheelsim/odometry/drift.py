@@ -1,6 +1,6 @@
 """The drift study: Monte Carlo of odometry error on the batch axis (README, Odometry).
 
-Per run, in one array operation over a block of runs:
+Per run, in array operations over a sub-batch of runs (:data:`SUB_ELEMENTS`):
 
 1. the true robot: the file's parameters + bias + a draw of the spread (:mod:`.perturb`);
 2. its wheels turn by the commanded angles dphi (N, n) (motors follow their speed command);
@@ -12,8 +12,14 @@ Per run, in one array operation over a block of runs:
 5. the odometry integrates the readings' increments with the file's (nominal) parameters.
 
 The error is odometry minus truth, ground frame (x m, y m, psi rad), at every t_k. Its mean
-and covariance over runs are accumulated block by block (Chan's parallel update, in block
-order), so results are identical for any grouping of blocks into chunks or workers.
+and covariance over runs are accumulated sub-batch by sub-batch and block by block (Chan's
+parallel update, in order), so results are identical for any grouping of blocks into chunks
+or workers. A run's numbers do not depend on the others either: a study of fewer runs is the
+start of one of more.
+
+Speed (bench/bench_odometry.py): per run-step, four normal draws (slip and encoder, two
+wheels) and two exact integrations (truth and odometry) are the floor; everything else works
+in place on buffers of one sub-batch that stay in cache.
 """
 
 from __future__ import annotations
@@ -23,13 +29,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.robot import Robot
-from ..simulation.integrate import integrate
+from ..simulation.integrate import CHUNK, integrate
 from .batchmotion import forward_maps
 from .errorfile import Tolerances
-from .perturb import ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
+from .perturb import BLOCK, ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
 
-SUB_ELEMENTS = 1 << 20
-"""Run-steps processed at once inside a block (memory: a few arrays of this many x 3 floats)."""
+SUB_ELEMENTS = CHUNK // 2
+"""Run-steps driven at once inside a block. The truth and odometry rows of a sub-batch are
+then one block of the core integrator (CHUNK numbers a component, its fastest size), and the
+buffers (about ten arrays of this many floats) are reused from one sub-batch to the next, in
+cache. A constant, so a block is always cut into the same sub-batches and gives the same
+numbers wherever it runs."""
 CHI2_95 = 5.991464547107979
 """chi-square quantile, 2 degrees of freedom, 0.95: the 95 % ellipse is x^T C^-1 x <= this."""
 
@@ -80,14 +90,7 @@ class Moments:
 
     def merge(self, other: Moments) -> Moments:
         """Both sets together (Chan, Golub and LeVeque's pairwise update)."""
-        n = self.count + other.count
-        delta = other.error_mean - self.error_mean
-        f = other.count / n
-        m2 = self.error_m2 + other.error_m2 + (delta[:, :, None] * delta[:, None, :]) * (self.count * f)
-        return Moments(n, self.error_mean + delta * f, m2,
-                       self.odometry_mean + (other.odometry_mean - self.odometry_mean) * f,
-                       np.concatenate([self.final_truth, other.final_truth]),
-                       np.concatenate([self.final_odometry, other.final_odometry]))
+        return combine([self, other])
 
     @property
     def cov(self) -> np.ndarray:
@@ -95,19 +98,133 @@ class Moments:
         return self.error_m2 / max(self.count - 1, 1)
 
 
-def _moments(truth: np.ndarray, odometry: np.ndarray) -> Moments:
-    """Moments of the runs' poses (m, N+1, 3); odometry may be (1, N+1, 3), shared by all."""
-    m = len(truth)
-    # components apart and contiguous: each product below is one pass over (m, N+1)
-    error = np.moveaxis(odometry - truth, 2, 0).copy()
-    mean = error.mean(axis=1)                                # (3, N+1)
-    error -= mean[:, None, :]
-    m2 = np.empty((error.shape[2], 3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            m2[:, i, j] = m2[:, j, i] = np.einsum("rk,rk->k", error[i], error[j])
-    shared = np.broadcast_to(odometry, truth.shape)
-    return Moments(m, mean.T.copy(), m2, shared.mean(axis=0), truth[:, -1].copy(), shared[:, -1].copy())
+def _chan(count: int, mean: np.ndarray, m2: np.ndarray, odo: np.ndarray,
+          n_b: int, mean_b: np.ndarray, m2_b: np.ndarray, odo_b: np.ndarray
+          ) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """Count, error mean, m2 and odometry mean of two sets of runs together (Chan, Golub and
+    LeVeque's pairwise update; the first set's arrays are updated in place)."""
+    n = count + n_b
+    delta = mean_b - mean
+    f = n_b / n
+    m2 += m2_b
+    m2 += (delta[:, :, None] * delta[:, None, :]) * (count * f)
+    delta *= f
+    mean += delta
+    odo += (odo_b - odo) * f
+    return n, mean, m2, odo
+
+
+class _Runs:
+    """Drives sub-batches of up to ``size`` runs of one study, in reused buffers.
+
+    Per run-step this is: the slip draws scaled into rolled angles, the true body
+    displacements W_true rolled, the encoder draws quantised and differenced, the odometry's
+    displacements W_nominal read, both integrated by the core's exact integrator in one call
+    (truth rows first, odometry rows after), and the error's moments. Buffers are laid out
+    component by component ((3, rows, N) twists, passed to the integrator as a (rows, N, 3)
+    view), so every pass reads and writes contiguous rows.
+    """
+
+    def __init__(self, study: Study, size: int) -> None:
+        robot, tol, dphi = study.robot, study.tol, study.dphi
+        self.study, self.size = study, size
+        steps, n = dphi.shape
+        self.driven = robot.arrays().driven
+        self.dphi_t = np.ascontiguousarray(dphi.T)                        # (n, N)
+        # slip: ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a = z sqrt(k |dphi|) / sqrt(a)
+        self.slip_scale = np.sqrt(tol.k * np.abs(self.dphi_t)) if tol.k > 0 else None
+        w_nom = forward_maps(robot, nominal(robot)[None])               # (1, 3, n)
+        self.noisy = tol.ticks_per_rev is not None and tol.noise != 0
+        self.shared: np.ndarray | None = None
+        if self.noisy:
+            angle = np.vstack([np.zeros((1, n)), np.cumsum(dphi, axis=0)]).T / tol.tick   # (n, N+1) in ticks
+            self.angle = angle
+            self.read_map = w_nom * tol.tick                             # ticks -> body displacement
+            self.enc = np.empty((size, n, steps + 1))
+            self.read = np.empty((size, n, steps))
+        else:
+            # readings without noise are the same for every run: one odometry serves them all.
+            # It is integrated as the truth is, in a call of as many rows, so that a robot
+            # without errors has exactly the odometry's poses.
+            read = self.dphi_t if tol.ticks_per_rev is None else _quantised(dphi, tol.tick)
+            twist = np.empty((3, 1, steps))
+            _apply(w_nom, read[None], twist, np.empty((1, steps)))
+            rows = np.broadcast_to(twist.transpose(1, 2, 0), (size, steps, 3))
+            self.shared = integrate(rows, 1.0, study.initial)[:1]           # (1, N+1, 3)
+        self.slip = np.empty((size, n, steps)) if self.slip_scale is not None else None
+        self.twist = np.zeros((3, 2 * size if self.noisy else size, steps))
+        self.zero: tuple[set[int], set[int]] = ({0, 1, 2}, {0, 1, 2})      # rows of each half all zero
+        self.tmp = np.empty((size, steps + 1))
+        self.error = np.empty((3, size, steps + 1))
+
+    def poses(self, params: np.ndarray, W: np.ndarray, slip_rng: np.random.Generator,
+              enc_rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """True poses (m, N+1, 3) and the odometry's ((m, N+1, 3), or (1, N+1, 3) when shared)
+        of robots ``params`` (m, 5, n), m <= size, whose forward maps are W (m, 3, n_driven),
+        with noise drawn in run order."""
+        m, steps, size = len(params), self.dphi_t.shape[1], self.size
+        # The integrator always gets all rows, the ones past m stale but finite: how it blocks
+        # its sums depends on how many rows it is given, and a run's poses must not depend on
+        # how many others share its sub-batch (a study of fewer runs is the start of one of more).
+        twist, tmp = self.twist, self.tmp[:m, :steps]
+        if self.slip is not None and self.slip_scale is not None:
+            rolled = self.slip[:m]
+            slip_rng.standard_normal(out=rolled)
+            rolled *= self.slip_scale
+            rolled *= (1.0 / np.sqrt(params[:, 0][:, self.driven]))[:, :, None]
+            rolled += self.dphi_t
+        else:
+            rolled = self.dphi_t[None]
+        _apply(W, rolled, twist[:, :size], tmp, self.zero[0])
+        if self.noisy:
+            ticks, read = self.enc[:m], self.read[:m]
+            enc_rng.standard_normal(out=ticks)
+            ticks *= self.study.tol.noise
+            ticks += self.angle
+            np.floor(ticks, out=ticks)
+            np.subtract(ticks[:, :, 1:], ticks[:, :, :-1], out=read)
+            _apply(self.read_map, read, twist[:, size:], tmp, self.zero[1])
+        poses = integrate(twist.transpose(1, 2, 0), 1.0, self.study.initial)
+        if self.shared is not None:
+            return poses[:m], self.shared
+        return poses[:m], poses[size:size + m]
+
+    def moments(self, truth: np.ndarray, odometry: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Error mean (3, N+1), its m2 (N+1, 3, 3) and the odometry mean (N+1, 3) of m runs."""
+        m, points = truth.shape[0], truth.shape[1]
+        error, tmp = self.error[:, :m], self.tmp[:m]
+        for c in range(3):
+            np.subtract(odometry[:, :, c], truth[:, :, c], out=error[c])
+        mean = error.mean(axis=1)                                        # (3, N+1)
+        error -= mean[:, None, :]
+        m2 = np.empty((points, 3, 3))
+        for i in range(3):
+            for j in range(i, 3):
+                np.multiply(error[i], error[j], out=tmp)
+                m2[:, i, j] = m2[:, j, i] = tmp.sum(axis=0)
+        return mean, m2, odometry.mean(axis=0)
+
+
+def _apply(W: np.ndarray, angles: np.ndarray, out: np.ndarray, tmp: np.ndarray, zero: set[int] | None = None) -> None:
+    """out[c, :m] (m, N) = sum_i W[:, c, i] angles[:, i]: body displacements (u, v, psi
+    components apart) of maps W (m or 1, 3, n) applied to wheel angles (m or 1, n, N). A wheel
+    whose column is zero for every run (a differential drive's v row) costs nothing. ``zero``:
+    the rows c of ``out`` that hold zeros throughout, kept up to date, so that a row which
+    stays zero is written once, not every call."""
+    zero = set() if zero is None else zero
+    m = max(len(W), len(angles))
+    for c in range(3):
+        cols = [i for i in range(W.shape[2]) if np.any(W[:, c, i])]
+        if not cols:
+            if c not in zero:
+                out[c].fill(0.0)
+                zero.add(c)
+            continue
+        zero.discard(c)
+        np.multiply(angles[:, cols[0]], W[:, c, cols[0], None], out=out[c, :m])
+        for i in cols[1:]:
+            np.multiply(angles[:, i], W[:, c, i, None], out=tmp)
+            out[c, :m] += tmp
 
 
 def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, enc_rng: np.random.Generator
@@ -116,31 +233,7 @@ def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, 
     driving ``study``'s wheel angles, with noise from the two generators (drawn in run order:
     slip (m, n, N), encoders (m, n, N+1)). The odometry is (1, N+1, 3) when its readings are
     noise-free, hence the same for every run."""
-    robot, tol, dphi = study.robot, study.tol, study.dphi
-    m, (steps, n) = len(params), dphi.shape
-    W_true = forward_maps(robot, params)                 # (m, 3, n)
-    W_nom = forward_maps(robot, nominal(robot)[None])[0]
-    rolled = np.zeros((m, n, steps))
-    if tol.k > 0:
-        # ground travel a dphi + e, e ~ N(0, k |a dphi|): in angle, e / a
-        slip_rng.standard_normal(out=rolled)
-        a = params[:, 0][:, robot.arrays().driven]       # (m, n)
-        rolled *= np.sqrt(tol.k * np.abs(dphi.T))[None] / np.sqrt(a)[:, :, None]
-    rolled += dphi.T[None]
-    # each step's body displacement, integrated as a twist held for one unit of time
-    truth = integrate(_body(W_true, rolled), 1.0, study.initial)
-    if tol.ticks_per_rev is None or tol.noise == 0:
-        # readings without noise are the same for every run: one odometry serves them all
-        read = dphi.T[None] if tol.ticks_per_rev is None else _quantised(dphi, tol.tick)[None]
-        return truth, integrate(_body(W_nom[None], read), 1.0, study.initial)
-    angle = np.vstack([np.zeros((1, n)), np.cumsum(dphi, axis=0)]).T / tol.tick   # (n, N+1) in ticks
-    ticks = enc_rng.standard_normal((m, n, steps + 1))
-    ticks *= tol.noise
-    ticks += angle[None]
-    np.floor(ticks, out=ticks)
-    read = np.diff(ticks, axis=2)
-    read *= tol.tick
-    return truth, integrate(_body(W_nom[None], read), 1.0, study.initial)
+    return _Runs(study, len(params)).poses(params, forward_maps(study.robot, params), slip_rng, enc_rng)
 
 
 def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
@@ -149,35 +242,37 @@ def _quantised(dphi: np.ndarray, tick: float) -> np.ndarray:
     return np.diff(np.floor(angle / tick), axis=1) * tick
 
 
-def _body(W: np.ndarray, rolled: np.ndarray) -> np.ndarray:
-    """Body displacements (m, N, 3) = W (m, 3, n) applied to wheel angles rolled (m, n, N)."""
-    m, n, steps = rolled.shape
-    out = np.zeros((max(m, len(W)), steps, 3))
-    for row in range(3):
-        for i in range(n):
-            w = W[:, row, i]
-            if np.any(w):  # a differential drive's v row is zero: skip it
-                out[:, :, row] += w[:, None] * rolled[:, i]
-    return out
+def sub_batch(study: Study) -> int:
+    """Runs driven at once: the same for every block of a study."""
+    return min(BLOCK, max(1, SUB_ELEMENTS // max(study.steps, 1)))
 
 
-def run_block(study: Study, block: int, size: int) -> Moments:
+def run_block(study: Study, block: int, size: int, runs: _Runs | None = None) -> Moments:
     """The moments of block ``block`` (``size`` runs) of ``study``: the same numbers wherever
-    and with whatever else it is run."""
+    and with whatever else it is run. ``runs``: buffers to reuse (from another block of it)."""
     params = draw_block(study.robot, study.tol, study.seed, block, size)
     slip_rng, enc_rng = generator(study.seed, block, SLIP), generator(study.seed, block, ENCODERS)
-    sub = max(1, SUB_ELEMENTS // max(study.steps, 1))
-    result: Moments | None = None
+    runs = _Runs(study, sub_batch(study)) if runs is None else runs
+    sub = runs.size
+    W = forward_maps(study.robot, params)                                # (size, 3, n): one call per block
+    final_truth, final_odometry = np.empty((size, 3)), np.empty((size, 3))
+    total: tuple[int, np.ndarray, np.ndarray, np.ndarray] | None = None
     for r0 in range(0, size, sub):
-        part = _moments(*drive_runs(study, params[r0:r0 + sub], slip_rng, enc_rng))
-        result = part if result is None else result.merge(part)
-    assert result is not None
-    return result
+        truth, odometry = runs.poses(params[r0:r0 + sub], W[r0:r0 + sub], slip_rng, enc_rng)
+        m = len(truth)
+        final_truth[r0:r0 + m] = truth[:, -1]
+        final_odometry[r0:r0 + m] = odometry[:, -1]
+        mean, m2, odo = runs.moments(truth, odometry)
+        total = (m, mean.T.copy(), m2, odo) if total is None else _chan(*total, m, mean.T, m2, odo)
+    assert total is not None
+    count, mean, m2, odo = total
+    return Moments(count, mean, m2, odo, final_truth, final_odometry)
 
 
 def run_blocks(study: Study, blocks: list[tuple[int, int]]) -> list[Moments]:
     """The moments of each (block, size), in order (a chunk of work for one process)."""
-    return [run_block(study, b, size) for b, size in blocks]
+    runs = _Runs(study, sub_batch(study))
+    return [run_block(study, b, size, runs) for b, size in blocks]
 
 
 def blocks_of(runs: int) -> list[tuple[int, int]]:
@@ -186,11 +281,13 @@ def blocks_of(runs: int) -> list[tuple[int, int]]:
 
 
 def combine(parts: list[Moments]) -> Moments:
-    """Moments of all blocks, merged in block order (so independent of who computed them)."""
-    total = parts[0]
+    """Moments of all parts, merged in their order (so independent of who computed them)."""
+    first = parts[0]
+    total = (first.count, first.error_mean.copy(), first.error_m2.copy(), first.odometry_mean.copy())
     for part in parts[1:]:
-        total = total.merge(part)
-    return total
+        total = _chan(*total, part.count, part.error_mean, part.error_m2, part.odometry_mean)
+    return Moments(*total, np.concatenate([p.final_truth for p in parts]),
+                   np.concatenate([p.final_odometry for p in parts]))
 
 
 def ellipse_95(cov: np.ndarray) -> dict[str, float]:
