@@ -8,6 +8,10 @@
     PNG and GIF against the same run with --no-png --no-gif: wall time and peak RSS (each a
     fresh subprocess, peak from wait4's ru_maxrss). Target: both ratios at most 1.5.
 (c) ``run --no-csv`` (PNG and GIF) at 1e3, 1e5 and 1e7 steps: wall time and peak RSS.
+(d) the same for a path that retraces itself: the mecanum driving a 1.67 m circle (twist
+    0.5, 0, 0.3; dt 0.01), 1e7 steps being 4,800 laps; beside it, ``simulate`` alone in a
+    fresh process, so "beyond the simulation" is the run's wall time minus that.
+    Target: that difference grows no more than 3x from 1e3 to 1e7 steps.
 
 Run: make bench (or .venv/bin/python bench/bench_outputs.py [--quick]).
 """
@@ -99,9 +103,37 @@ def run_costs(quick: bool) -> None:
             print(f"    {steps:>10,} steps   {wall:6.1f} s  {rss:7.0f} MB")
 
 
+SIMULATE_ONLY = """
+import sys, time
+import wheelsim
+robot = wheelsim.load_robot(sys.argv[1])
+t = time.perf_counter()
+wheelsim.simulate(robot, twist=[0.5, 0.0, 0.3], duration=int(sys.argv[2]) * 0.01, dt=0.01)
+print(time.perf_counter() - t)
+"""
+
+
+def retraced(quick: bool) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        print("(d) run --no-csv (PNG + GIF) of a circle retraced (mecanum, twist 0.5,0,0.3, dt 0.01):")
+        print(f"    {'steps':>10s} {'laps':>6s} {'wall':>7s} {'simulate':>9s} {'beyond':>7s} {'peak RSS':>9s}")
+        first = None
+        for steps in (1_000, 100_000) if quick else (1_000, 100_000, 10_000_000):
+            sim = float(subprocess.run([sys.executable, "-c", SIMULATE_ONLY, MECANUM, str(steps)], cwd=ROOT,
+                                       capture_output=True, text=True, check=True).stdout)
+            wall, rss = timed_run(["run", MECANUM, "--twist", "0.5,0,0.3", "--dt", "0.01",
+                                   "--duration", f"{steps * 0.01:g}", "--out", tmp, "--no-csv"])
+            beyond = wall - sim
+            first = first or beyond
+            laps = steps * 0.01 * 0.3 / (2 * np.pi)
+            print(f"    {steps:>10,} {laps:6.0f} {wall:6.1f}s {sim:8.2f}s {beyond:6.1f}s {rss:7.0f} MB"
+                  f"   ({beyond / first:.2f}x the 1e3 run; target <= 3)")
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     run_costs(quick)  # first: a child's ru_maxrss counts the parent's pages it was forked with
+    retraced(quick)
     csv_speed(quick)
 
 

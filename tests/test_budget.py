@@ -19,6 +19,16 @@ def test_estimate_is_linear_in_steps_columns_and_batch() -> None:
     assert budget.run_bytes(1_000_000, 15, pictures=True) > budget.run_bytes(1_000_000, 15, pictures=False)
 
 
+def test_pictures_cost_the_same_per_step_whatever_the_wheel_count() -> None:
+    """What the PNG and GIF draw is bounded by their pixels (footprints at a bounded number of
+    poses, the path decimated), so per step they hold a mask and a column copy or two: their
+    share of the estimate is the same for 4 and 64 wheels, and well under the trajectory's."""
+    extra = {w: budget.run_bytes(10**6, 15, wheels=w) - budget.run_bytes(10**6, 15, wheels=w, pictures=False)
+             for w in (1, 4, 64)}
+    assert extra[1] == extra[4] == extra[64] == (10**6 + 1) * budget.PICTURE_BYTES_PER_STEP
+    assert budget.PICTURE_BYTES_PER_STEP < 2 * budget.SIM_BYTES_PER_VALUE
+
+
 def test_columns_of_the_mecanum_and_a_64_wheel_robot() -> None:
     assert budget.run_columns([("roller", True)] * 4) == 15  # t..r, 4 omega_, 4 slip_
     assert budget.run_columns([("roller", True)] * 64) == 135

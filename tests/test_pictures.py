@@ -494,6 +494,162 @@ def test_decimation_bound_holds_for_points_crowded_into_one_pixel() -> None:
     assert _distance_to_polyline(px, px[rows]).max() <= 0.5
 
 
+
+# -- a path that retraces itself is drawn once (issue 10: drawing bounded by the pixels) ---
+
+def _pieces_bound(tol: float) -> float:
+    from wheelsim.pictures import decimate
+
+    return tol + 2 * np.sqrt(2) * decimate.RETRACE_CELL + decimate.RETRACE_SPACING / 2
+
+
+def _drawn_segments(px: np.ndarray, rows: np.ndarray, breaks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(a, b) ends of the drawn segments of path_pieces' answer, and the row where each ends."""
+    good = ~breaks
+    return np.stack([px[rows[:-1][good]], px[rows[1:][good]]], axis=1), rows[1:][good]
+
+
+def _distance_to_segments(points: np.ndarray, seg: np.ndarray) -> np.ndarray:
+    a, d = seg[:, 0], seg[:, 1] - seg[:, 0]
+    L2 = np.maximum((d ** 2).sum(axis=1), 1e-300)
+    p = points[:, None, :]
+    s = np.clip(((p - a) * d).sum(axis=2) / L2, 0.0, 1.0)
+    return np.sqrt(((p - (a + s[..., None] * d)) ** 2).sum(axis=2)).min(axis=1)
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 3000), tol=st.sampled_from([0.25, 0.5, 1.0]),
+       kind=st.sampled_from(["walk", "laps", "drifting laps", "back and forth"]),
+       chunk=st.sampled_from([None, 7, 100]), part=st.sampled_from([None, 3, 50]),
+       grid=st.sampled_from([None, 50]))
+def test_pieces_stay_within_their_bound_at_every_time(seed: int, n: int, tol: float, kind: str,
+                                                      chunk: int | None, part: int | None, grid: int | None) -> None:
+    """Every point of the path is within the bound of the pieces drawn up to its own row
+    (the GIF's trail at that time), whatever was dropped as retraced. Small chunks and parts
+    make a short path cross as many of their boundaries as a run of millions of steps."""
+    from wheelsim.pictures import decimate
+
+    with pytest.MonkeyPatch.context() as mp:
+        if chunk:
+            mp.setattr(decimate, "RETRACE_CHUNK", chunk)
+        if part:
+            mp.setattr(decimate, "RETRACE_PART", part)
+        if grid:  # the grid pass in chunks of 50 rows: skipped when it would keep most of them
+            mp.setattr(decimate, "CHUNK", grid)
+        _check_pieces(seed, n, tol, kind)
+
+
+def _check_pieces(seed: int, n: int, tol: float, kind: str) -> None:
+    from wheelsim.pictures.decimate import path_pieces
+
+    rng = np.random.default_rng(seed)
+    if kind == "walk":
+        px = np.cumsum(rng.normal(scale=rng.uniform(0.01, 3.0), size=(n, 2)), axis=0)
+    elif kind in ("laps", "drifting laps"):
+        laps = rng.uniform(1, 40)
+        th = np.linspace(0, 2 * np.pi * laps, n)
+        # a slow drift: each lap a little off the last; a chain of laps each hiding the next must not hide it
+        drift = rng.uniform(0.05, 0.5) * th / (2 * np.pi) if kind == "drifting laps" else 0.0
+        px = rng.uniform(5, 150) * np.stack([np.cos(th), np.sin(th)], axis=-1) + rng.normal(scale=0.02, size=(n, 2))
+        px[:, 0] += drift
+    else:
+        px = np.stack([np.sin(np.linspace(0, rng.uniform(1, 200), n)) * 50, np.zeros(n)], axis=-1)
+    scale = rng.uniform(0.5, 4.0)
+    rows, breaks = path_pieces(px / scale, scale, tol)  # metres in, pixels out
+    assert rows[0] == 0 and rows[-1] == n - 1 and np.all(np.diff(rows) > 0) and len(breaks) == len(rows) - 1
+    bound = _pieces_bound(tol) * (1 + 1e-9)
+    seg, ends = _drawn_segments(px, rows, breaks)
+    if len(seg) == 0:  # everything is one point: a single row or all rows in one place
+        assert np.hypot(*(px - px[0]).T).max() <= bound
+        return
+    assert _distance_to_segments(px, seg).max() <= bound
+    for i in np.unique(np.linspace(0, n - 1, 6).astype(int)):
+        last = rows[rows <= i][-1]  # the trail so far: every segment ending by then
+        if (ends <= last).any():
+            assert _distance_to_segments(px[:last + 1], seg[ends <= last]).max() <= bound
+
+
+@pytest.mark.parametrize("chunk", [7, 500, None])
+def test_laps_that_drift_a_little_each_time_are_all_drawn(chunk: int | None, monkeypatch) -> None:
+    """40 laps, each 0.05 px beside the last (2 px in all): each lap is close to the one
+    before, so only a drawn lap may hide another, never a dropped one (no chain)."""
+    from wheelsim.pictures import decimate
+
+    if chunk:
+        monkeypatch.setattr(decimate, "RETRACE_CHUNK", chunk)
+        monkeypatch.setattr(decimate, "RETRACE_PART", 3)
+    th = np.linspace(0, 2 * np.pi * 40, 20_000)
+    px = 50 * np.stack([np.cos(th), np.sin(th)], axis=-1)
+    px[:, 0] += 0.05 * th / (2 * np.pi)
+    rows, breaks = decimate.path_pieces(px, 1.0, 0.5)
+    seg, _ = _drawn_segments(px, rows, breaks)
+    assert _distance_to_segments(px, seg).max() <= _pieces_bound(0.5)
+
+
+def test_a_circle_retraced_many_times_keeps_about_one_lap() -> None:
+    from wheelsim.pictures.decimate import path_pieces
+
+    def kept(laps: float) -> int:
+        th = np.linspace(0, 2 * np.pi * laps, int(4000 * laps) + 1)  # 4,000 points a lap (0.16 px apart)
+        rows, _ = path_pieces(100 * np.stack([np.cos(th), np.sin(th)], axis=-1), 1.0)
+        return len(rows)
+
+    one, many = kept(1.0), kept(200.0)
+    assert one < 100  # RDP on one lap: a chord every 0.2 rad or so
+    assert many <= one + 10, (one, many)  # the 199 retraced laps add nothing
+
+
+def _ink(rgb: np.ndarray, colour: tuple[int, int, int], within: float) -> np.ndarray:
+    return np.argwhere(np.abs(rgb.astype(int) - colour).max(axis=-1) <= within)
+
+
+def _path_ink(rgb: np.ndarray, without: np.ndarray) -> np.ndarray:
+    """Pixels (y, x) where the path changed the picture: against the same picture drawn without it."""
+    return np.argwhere(np.abs(rgb.astype(int) - without.astype(int)).max(axis=-1) > 40)
+
+
+def _farthest(a: np.ndarray, b: np.ndarray) -> float:
+    """The largest distance (px) from a pixel of ``a`` to the nearest pixel of ``b``."""
+    worst = 0.0
+    for i in range(0, len(a), 2000):
+        d = np.sqrt(((a[i:i + 2000, None, :] - b[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+        worst = max(worst, float(d.max()))
+    return worst
+
+
+def test_retraced_laps_look_like_the_undecimated_drawing(tmp_path, monkeypatch) -> None:
+    """PNG and GIF of 12 laps, drawn with and without the decimation: the path's pixels
+    of each are within about a pixel of the other's, and the GIF's trail draws no chord.
+    (Drawn 12 times over, the undecimated line looks bolder: its antialiased edges add up,
+    so its faint fringe, and where ghosts cover it, reach up to 2 sqrt 2 px beyond the line
+    drawn once: that side's bound is 3 px. A lap dropped wrongly would be tens of pixels.)"""
+    from wheelsim.pictures import decimate
+
+    traj, robot = closed_form(MECANUM, [1.0, 1.0, 1.0, 1.0], T=1.0, dt=1.0)  # the robot only
+    t = np.arange(12_001) * 0.025
+    r, u = 0.3, 0.5
+    pose = np.stack([u / r * np.sin(r * t), u / r * (1 - np.cos(r * t)), r * t], axis=-1)  # 12 laps of 21 s
+    ones = np.ones((len(t), 1))
+    traj = Trajectory(robot.name, traj.wheels, t, pose, ones * [u, 0.0, r], ones * traj.omega[0])
+    write_png(traj, robot, tmp_path / "new.png")
+    write_gif(traj, robot, tmp_path / "new.gif", max_frames=40, speed=100)
+    monkeypatch.setattr(decimate, "path_pieces",
+                        lambda xy, *args: (np.arange(len(xy)), np.zeros(len(xy) - 1, bool)))
+    write_png(traj, robot, tmp_path / "full.png")
+    write_gif(traj, robot, tmp_path / "full.gif", max_frames=40, speed=100)
+    monkeypatch.setattr(decimate, "path_pieces", lambda xy, *args: (np.zeros(1, int), np.zeros(0, bool)))
+    write_png(traj, robot, tmp_path / "none.png")  # the same picture without its path
+    new, full, none = (np.asarray(Image.open(tmp_path / f"{k}.png").convert("RGB")) for k in ("new", "full", "none"))
+    a, b = _path_ink(new, none), _path_ink(full, none)
+    assert len(a) > 1000 and len(b) > 1000
+    assert _farthest(a, b) <= 1.5 and _farthest(b, a) <= 3.0
+    for k in (10, 25, 39):  # frames on later laps: the robot on a stretch drawn already
+        fa, fb = (frames_of((tmp_path / f"{name}.gif").read_bytes())[0][k] for name in ("new", "full"))
+        a, b = _ink(fa, COLOURS["trail"], 0), _ink(fb, COLOURS["trail"], 0)
+        assert len(a) > 300 and len(b) > 300
+        assert _farthest(a, b) <= 1.5 and _farthest(b, a) <= 1.5, k
+
+
 # -- one colour language (issue 14) -------------------------------------------------------
 
 def test_deuteranopia_simulation_merges_red_and_green_but_not_our_colours() -> None:

@@ -244,11 +244,18 @@ def require_finite(traj: Trajectory, source: str) -> None:
     cannot be written to a CSV that reads back, nor drawn."""
     for name in ("pose", "twist", "omega"):
         values = getattr(traj, name)
+        if values.size == 0 or math.isfinite(float(np.max(values))) and math.isfinite(float(np.min(values))):
+            continue  # one pass each, no (N, k) mask: the usual case (max and min are NaN if any is)
         bad = ~np.isfinite(values)
         if bad.any():
             k = int(np.argmax(bad.any(axis=-1)))
             raise OptionError(f"the run overflows: its {name} is not finite from t = {traj.t[k]:g} s on",
                               source=source, hint="the speeds are too large for float64; check their units")
+
+
+def _largest(values: np.ndarray) -> np.ndarray:
+    """Each column's largest magnitude, (N, k) -> (k,), without an (N, k) array of magnitudes."""
+    return np.maximum(np.max(values, axis=0), -np.min(values, axis=0))
 
 
 FAST_WHEEL = 300.0
@@ -261,7 +268,7 @@ def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
         return []
     # the speeds as given: motor limits may have clipped what the wheels turned
     given = traj.omega if traj.command is None else traj.command
-    worst = np.max(np.abs(given), axis=0)
+    worst = _largest(given)
     i = int(np.argmax(worst))
     top = float(worst[i])
     if top <= FAST_WHEEL:
@@ -336,13 +343,13 @@ def run_warnings(kin: Kinematics, traj: Trajectory) -> list[str]:
     out = report.warnings(kin, analyze(kin), lateral_by_design=True)
     out += [f"motor limits: {note}" for note in traj.limit_notes]
     if traj.slip is not None and traj.slip.size:
-        worst = np.max(np.abs(traj.slip), axis=0)
+        worst = _largest(traj.slip)
         if worst.max() > SLIP_WARN:
             i = int(np.argmax(worst))
             out.append(f"wheels fight: the speeds cannot all roll without slipping; max slip "
                        f"{worst[i]:.3g} rad/s at wheel {traj.wheels[i]!r} (the twist is their least-squares compromise)")
     if traj.side_slip is not None and traj.side_slip.size:
-        worst = np.max(np.abs(traj.side_slip), axis=0)
+        worst = _largest(traj.side_slip)
         if worst.max() > SLIP_WARN:
             i = int(np.argmax(worst))
             out.append(f"wheels skid sideways: max side slip {worst[i]:.3g} rad/s at wheel {traj.side_wheels[i]!r}")

@@ -8,10 +8,10 @@ The coefficients below were measured on the project's machine with ``ru_maxrss``
 
 - simulate: 10.3 bytes per column and step with 4 wheels (15 columns), 11.9 with 64
   wheels (135 columns);
-- PNG and GIF, with their input decimated to what the pixels show (pictures/decimate.py):
-  about 35 bytes per step (a few float64 arrays of N+1 values), whatever the wheel count;
-  without that decimation, 400 bytes per wheel and step (1.6 kB with 4 wheels, 30 kB with 64:
-  every pose's footprint).
+- PNG and GIF: what they draw is bounded by their pixels (pictures/decimate.py), and what
+  they hold per step while choosing it is a mask and a column copy or two: 8.5 to 9.2 bytes
+  per step measured at 1e7 steps (peak RSS of ``run --no-csv`` with and without pictures,
+  a strafe at dt 0.001 and a circle retraced 4,800 times), whatever the wheel count.
 
 :func:`check_run` refuses a run whose estimate exceeds the memory available (Linux's
 ``MemAvailable``, or a limit the caller gives), saying how many steps would fit. It also
@@ -29,19 +29,15 @@ BASE_BYTES = 200 * 2**20
 """The interpreter with numpy, pydantic and matplotlib loaded (measured ~140 MB), rounded up."""
 SIM_BYTES_PER_VALUE = 13
 """Peak bytes per CSV column per step while simulating (measured 10.3 to 11.9), rounded up."""
-PICTURE_BYTES_PER_STEP = 48
-"""Peak bytes per step while drawing the decimated PNG or GIF (measured ~35), rounded up."""
-UNDECIMATED_BYTES_PER_WHEEL_STEP = 480
-"""Peak bytes per wheel and step drawing pictures that are not decimated (measured ~400)."""
+PICTURE_BYTES_PER_STEP = 16
+"""Peak bytes per step the PNG and GIF add to a run (measured 8.5 to 9.2), rounded up."""
 
 
 def picture_bytes_per_step(wheels: int) -> int:
-    """Peak bytes per step of drawing a run's PNG or GIF with ``wheels`` wheels."""
-    import importlib.util
+    """Peak bytes per step of drawing a run's PNG or GIF: the same with any number of ``wheels``."""
+    return PICTURE_BYTES_PER_STEP
 
-    if importlib.util.find_spec("wheelsim.pictures.decimate") is not None:
-        return PICTURE_BYTES_PER_STEP
-    return UNDECIMATED_BYTES_PER_WHEEL_STEP * wheels
+
 MAX_VALUES = 750_000_000
 """Most numbers one run may hold: 50 million steps of the 4-wheel mecanum's 15 columns
 (timegrid.MAX_STEPS). A robot with more columns gets proportionally fewer steps."""

@@ -218,11 +218,12 @@ class _PixelMap:
 
 def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
                 size: tuple[int, int], reference: np.ndarray | None = None
-                ) -> tuple[Any, _PixelMap, float, float, np.ndarray]:
+                ) -> tuple[Any, _PixelMap, float, float, np.ndarray, np.ndarray]:
     """Render the still parts once with matplotlib.
 
-    Returns the P-mode background, the pixel map, the font scale, metres per pixel and the
-    path's rows decimated to half a pixel (drawn faint here, and as the trail by the frames).
+    Returns the P-mode background, the pixel map, the font scale, metres per pixel, the
+    path's rows decimated to a pixel and the segments between them not drawn (a retraced
+    lap): drawn faint here, and as the trail by the frames.
     ``angles`` are the wheel angles at ``ext_rows`` (for the extent); ``reference`` (P, 2+)
     is a path asked for (``follow``), drawn wide and pale under everything and kept in view.
     """
@@ -240,8 +241,8 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
     aw, ah = (1 - left - right) * w, (1 - bottom - top) * h
     box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles), reference)
     limits = draw.equal_limits(box, aw / ah, minimum=4 * fp.size / 3)
-    rows = plot.path_rows(traj, limits, (aw, ah))
-    plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k)
+    rows, breaks = plot.path_rows(traj, limits, (aw, ah))
+    plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k, breaks=breaks)
     plot.reference_line(ax, reference, limits, aw, k)
     fig.text(left, 1 - 0.3 * em / h, f"{robot.name}", fontsize=fontsize * 1.1, ha="left", va="top")
     fig.canvas.draw()
@@ -260,7 +261,7 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
         palette += list(c)
     palette += [0] * (768 - len(palette))
     bg.putpalette(palette)
-    return bg, pixmap, k, (limits[1] - limits[0]) / aw, rows
+    return bg, pixmap, k, (limits[1] - limits[0]) / aw, rows, breaks
 
 
 def _flat(points: np.ndarray) -> list[float]:
@@ -316,7 +317,8 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             return draw.trajectory_angles(robot, fp, traj, r)
         return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
 
-    bg, pix, scale, mpp, trail_rows = _background(traj, robot, fp, angles_at(ext_rows), ext_rows, size, reference)
+    bg, pix, scale, mpp, trail_rows, trail_breaks = _background(traj, robot, fp, angles_at(ext_rows), ext_rows,
+                                                                size, reference)
     small = draw.wheel_pixels(fp, mpp)
     factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
     fpd = draw.enlarged(fp, factor)
@@ -330,8 +332,10 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     wheels = pix(draw.to_world(draw.wheel_polygons(fpd, a), poses, per_pose=True))                 # (F, n, 4, 2)
     stripes = pix(draw.to_world(draw.wheel_stripes(fpd, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
     arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a), poses, per_pose=True))             # (F, n, 3, 2)
-    # The trail: the path decimated to half a pixel (once, by the background), plus each frame's own pose.
+    # The trail: the path decimated to a pixel (once, by the background), plus each frame's own pose.
+    # A retraced lap is not drawn again (trail_breaks): it goes over trail drawn already.
     trail = pix(traj.pose[trail_rows, :2])
+    piece_end = np.r_[np.flatnonzero(trail_breaks), len(trail_rows) - 1]  # last trail index of each piece
     has_stripe = np.isfinite(stripes[..., 0, 0])
     has_arrow = np.isfinite(arrows[..., 0, 0])
     tyre = [INDEX["wheel"] if d else INDEX["free"] for d in fp.driven]
@@ -353,15 +357,21 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
         for k, row in enumerate(rows):
             upto = int(np.searchsorted(trail_rows, row, side="right"))  # trail rows <= this row
             if upto > kept:
-                seg = trail[max(kept - 1, 0): upto]
-                if len(seg) > 1:
-                    ImageDraw.Draw(canvas).line(_flat(seg), fill=INDEX["trail"], width=trail_width, joint="curve")
+                start = max(kept - 1, 0)
+                # one line per piece: no segment across a break
+                cuts = piece_end[(piece_end >= start) & (piece_end < upto - 1)] + 1
+                for a, b in zip(np.r_[start, cuts], np.r_[cuts, upto], strict=True):
+                    if b - a > 1:
+                        ImageDraw.Draw(canvas).line(_flat(trail[a:b]), fill=INDEX["trail"], width=trail_width,
+                                                    joint="curve")
                 kept = int(upto)
             frame = canvas.copy()
             d = ImageDraw.Draw(frame)
             here = pix(traj.pose[row, :2])
-            last_xy = _flat(trail[kept - 1]) if kept else _flat(here)
-            d.line(last_xy + _flat(here), fill=INDEX["trail"], width=trail_width)
+            # from the last trail point to the robot, unless the robot is on a retraced stretch
+            if kept == 0 or kept == len(trail_rows) or not trail_breaks[kept - 1]:
+                last_xy = _flat(trail[kept - 1]) if kept else _flat(here)
+                d.line(last_xy + _flat(here), fill=INDEX["trail"], width=trail_width)
             d.polygon(_flat(body[k]), fill=INDEX["body"], outline=INDEX["edge"])
             for i in range(fp.n):
                 skids = outline[k, i] == INDEX["skid"]

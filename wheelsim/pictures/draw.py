@@ -315,9 +315,12 @@ def extent_rows(poses: np.ndarray, samples: int = EXTENT_SAMPLES) -> np.ndarray:
     if n <= samples:
         return np.arange(n)
     even = np.round(np.linspace(0, n - 1, samples)).astype(np.int64)
-    x, y = poses[:, 0], poses[:, 1]
-    ends = np.array([np.argmin(x), np.argmax(x), np.argmin(y), np.argmax(y)], np.int64)
-    return np.unique(np.concatenate([even, ends]))
+    ends = []
+    for column in (0, 1):  # a contiguous copy of one column: argmin of a strided one is several times slower
+        values = np.ascontiguousarray(poses[:, column])
+        ends += [int(np.argmin(values)), int(np.argmax(values))]
+        del values
+    return np.unique(np.concatenate([even, np.array(ends, np.int64)]))
 
 
 def extent(fp: Footprint, poses: np.ndarray, theta: np.ndarray | None = None) -> tuple[float, float, float, float]:

@@ -7,8 +7,9 @@ velocity u, v (m/s), the yaw rate r (rad/s, its own panel so it never hides u or
 robots with steered wheels or castors, their angles (deg).
 
 Colours follow :mod:`colours` (one meaning each). Fonts, margins and line widths follow the
-picture's size. What is drawn is decimated first (:mod:`decimate`): the path to half a pixel,
-the panels to a few points per pixel column, so the cost does not grow with the run's length.
+picture's size. What is drawn is decimated first (:mod:`decimate`): the path to a pixel (a
+retraced lap drawn once), the panels to a few points per pixel column, so the cost does not
+grow with the run's length.
 
 matplotlib is imported inside the functions (Agg canvas, no pyplot, no global state), so
 importing this module costs nothing and ``wheelsim matrix`` never loads matplotlib.
@@ -44,7 +45,8 @@ MAX_COORD = 1e12
 MIN_WHEEL_PX = 7.0
 """Wheels shorter than this on screen are drawn enlarged to it (and the picture says so)."""
 PATH_TOL_PX = 0.5
-"""The drawn path stays within this many pixels of the full one."""
+"""Each stretch of the drawn path stays within this many pixels of the full one (what a
+retraced lap adds is dropped within 1 px in all: decimate.path_pieces)."""
 SKID_TOL = draw.SKID
 REFERENCE_WIDTH = 3.0
 """Points: how wide the path asked for (``follow``) is drawn under the trail, at scale 1."""
@@ -100,6 +102,9 @@ def check_drawable(traj: Trajectory, path: str | os.PathLike[str] | None = None)
     # chunked, so a long run's check costs no copy of the whole pose array
     for start in range(0, len(pose), decimate.CHUNK):
         part = pose[start: start + decimate.CHUNK]
+        low, high = float(part.min()), float(part.max())  # NaN if any is
+        if max(-low, high) <= MAX_COORD:
+            continue  # the usual case, in two passes: everything finite and near enough
         if not np.all(np.isfinite(part)):
             k = start + int(np.flatnonzero(~np.all(np.isfinite(part), axis=1))[0])
             raise OutputError(f"cannot draw the run: the pose at t = {traj.t[k]:g} s is not finite "
@@ -133,19 +138,31 @@ def em_px(fontsize: float) -> float:
     return fontsize * DPI / 72.0
 
 
-def path_rows(traj: Trajectory, limits: tuple[float, float, float, float], box_px: tuple[float, float]) -> np.ndarray:
-    """Rows of the path to draw in an axes of ``box_px`` pixels showing ``limits`` (within PATH_TOL_PX)."""
+def path_rows(traj: Trajectory, limits: tuple[float, float, float, float],
+              box_px: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the path to draw in an axes of ``box_px`` pixels showing ``limits``, and the
+    segments between them not drawn (a retraced lap): :func:`decimate.path_pieces`, within 1 px."""
     scale = box_px[0] / (limits[1] - limits[0])
-    return decimate.path_rows(traj.pose[:, :2] * scale, PATH_TOL_PX)
+    return decimate.path_pieces(traj.pose[:, :2], scale, PATH_TOL_PX, limits)
+
+
+def broken_line(xy: np.ndarray, breaks: np.ndarray | None) -> np.ndarray:
+    """Points (M, 2) with a NaN row after every segment start whose segment is not drawn (matplotlib lifts the pen)."""
+    if breaks is None or not breaks.any():
+        return xy
+    at = np.flatnonzero(breaks) + 1
+    return np.insert(np.asarray(xy, float), at, np.nan, axis=0)
 
 
 def path_axes(ax: Axes, traj: Trajectory, limits: tuple[float, float, float, float], *,
-              faint: bool = False, fontsize: float = 9.0, rows: np.ndarray | None = None, lw: float = 1.0) -> None:
+              faint: bool = False, fontsize: float = 9.0, rows: np.ndarray | None = None, lw: float = 1.0,
+              breaks: np.ndarray | None = None) -> None:
     """Draw what the PNG and the GIF share in the path panel: grid, REP-103 labels, the path.
 
     ``limits`` (xmin, xmax, ymin, ymax) in m are applied as given: the caller made them
     equal-scale for the axes' shape, so aspect stays 'auto' and matplotlib moves nothing.
-    ``rows`` are the path's rows to draw (decimated; default all).
+    ``rows`` are the path's rows to draw (decimated; default all); ``breaks`` (len(rows) - 1,)
+    marks the segments between them not to draw (:func:`path_rows`).
     """
     ax.set_xlim(limits[0], limits[1])
     ax.set_ylim(limits[2], limits[3])
@@ -157,7 +174,8 @@ def path_axes(ax: Axes, traj: Trajectory, limits: tuple[float, float, float, flo
     for spine in ax.spines.values():
         spine.set_linewidth(0.8 * lw)
     xy = traj.pose[:, :2] if rows is None else traj.pose[rows, :2]
-    ax.plot(xy[:, 0], xy[:, 1], color=C.mpl(C.MOTION), linewidth=(1.0 if faint else 1.6) * lw,
+    line = broken_line(xy, breaks)
+    ax.plot(line[:, 0], line[:, 1], color=C.mpl(C.MOTION), linewidth=(1.0 if faint else 1.6) * lw,
             alpha=0.45 if faint else 1.0, linestyle="--" if faint else "-", zorder=1)
     ax.plot([xy[0, 0]], [xy[0, 1]], marker="o", markersize=4 * lw, color=C.mpl(C.MOTION), zorder=1)
 
@@ -232,12 +250,15 @@ def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np
                                      edgecolors="none", alpha=alpha, zorder=zorder + 0.3))
 
 
-def _travel(pose: np.ndarray, size: float) -> float:
-    """Path length plus heading change times half the robot's size (m), in chunks."""
+def _travel(pose: np.ndarray, size: float, enough: float = math.inf) -> float:
+    """Path length plus heading change times half the robot's size (m), in chunks; stops
+    counting once past ``enough`` (what decides the ghosts and marks needs no more)."""
     total = 0.0
     for start in range(0, len(pose) - 1, decimate.CHUNK):
         d = np.diff(pose[start: start + decimate.CHUNK + 1], axis=0)
         total += float(np.sum(np.hypot(d[:, 0], d[:, 1])) + np.sum(np.abs(d[:, 2])) * size / 2)
+        if total > enough:
+            break
     return total
 
 
@@ -435,8 +456,8 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     small = draw.wheel_pixels(fp, mpp)
     factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
     fp_draw = draw.enlarged(fp, factor)
-    rows = path_rows(traj, limits, (path_box[2], path_box[3]))
-    path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw)
+    rows, breaks = path_rows(traj, limits, (path_box[2], path_box[3]))
+    path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw, breaks=breaks)
     reference_line(ax, path, limits, path_box[2], lw)
     title = "path: footprint to scale at start (dashed), ghosts, end"
     if factor > 1.0:
@@ -446,7 +467,7 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     ax.set_title(title, fontsize=fs, loc="left")
 
     steps = traj.pose
-    travel = _travel(steps, fp.size)
+    travel = _travel(steps, fp.size, enough=(GHOSTS + 7) * fp.size)  # past it: every ghost and mark
     clear = int(np.clip(np.floor(travel / fp.size), 0, GHOSTS))
     ghosts: np.ndarray = (np.unique(np.round(np.linspace(0, n_states - 1, clear + 2)).astype(int))[1:-1] if clear
                           else np.zeros(0, int))
