@@ -128,6 +128,13 @@ def retraced(quick: bool) -> None:
             laps = steps * 0.01 * 0.3 / (2 * np.pi)
             print(f"    {steps:>10,} {laps:6.0f} {wall:6.1f}s {sim:8.2f}s {beyond:6.1f}s {rss:7.0f} MB"
                   f"   ({beyond / first:.2f}x the 1e3 run; target <= 3)")
+        # what the pictures add to the run's memory, against the budget's coefficient
+        _, plain = timed_run(["run", MECANUM, "--twist", "0.5,0,0.3", "--dt", "0.01",
+                              "--duration", f"{steps * 0.01:g}", "--out", tmp, "--no-csv", "--no-png", "--no-gif"])
+        from wheelsim.output.budget import PICTURE_BYTES_PER_STEP
+
+        print(f"    pictures add {(rss - plain) * 2**20 / steps:.1f} bytes a step at {steps:,} steps "
+              f"(budget.PICTURE_BYTES_PER_STEP = {PICTURE_BYTES_PER_STEP})")
 
 
 def main() -> None:

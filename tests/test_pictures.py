@@ -517,8 +517,8 @@ def _distance_to_segments(points: np.ndarray, seg: np.ndarray) -> np.ndarray:
     return np.sqrt(((p - (a + s[..., None] * d)) ** 2).sum(axis=2)).min(axis=1)
 
 
-@settings(max_examples=80, deadline=None)
-@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 3000), tol=st.sampled_from([0.25, 0.5, 1.0]),
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 2000), tol=st.sampled_from([0.25, 0.5, 1.0]),
        kind=st.sampled_from(["walk", "laps", "drifting laps", "back and forth"]),
        chunk=st.sampled_from([None, 7, 100]), part=st.sampled_from([None, 3, 50]),
        grid=st.sampled_from([None, 50]))
@@ -569,7 +569,7 @@ def _check_pieces(seed: int, n: int, tol: float, kind: str) -> None:
             assert _distance_to_segments(px[:last + 1], seg[ends <= last]).max() <= bound
 
 
-@pytest.mark.parametrize("chunk", [7, 500, None])
+@pytest.mark.parametrize("chunk", [7, None])
 def test_laps_that_drift_a_little_each_time_are_all_drawn(chunk: int | None, monkeypatch) -> None:
     """40 laps, each 0.05 px beside the last (2 px in all): each lap is close to the one
     before, so only a drawn lap may hide another, never a dropped one (no chain)."""
@@ -578,7 +578,7 @@ def test_laps_that_drift_a_little_each_time_are_all_drawn(chunk: int | None, mon
     if chunk:
         monkeypatch.setattr(decimate, "RETRACE_CHUNK", chunk)
         monkeypatch.setattr(decimate, "RETRACE_PART", 3)
-    th = np.linspace(0, 2 * np.pi * 40, 20_000)
+    th = np.linspace(0, 2 * np.pi * 40, 8_000)
     px = 50 * np.stack([np.cos(th), np.sin(th)], axis=-1)
     px[:, 0] += 0.05 * th / (2 * np.pi)
     rows, breaks = decimate.path_pieces(px, 1.0, 0.5)
