@@ -891,3 +891,28 @@ def test_limited_spans_merge_within_a_pixel_column_and_stay_bounded() -> None:
     assert spans[0] == pytest.approx((10.0, 10.25)) and spans[1] == pytest.approx((50.0, 60.0))
     rng = np.random.default_rng(1)
     assert len(limited_spans(t, rng.random(100_001) < 0.001, 400)) <= 200
+
+
+def test_drift_png_speaks_the_palette_only(tmp_path) -> None:
+    """Every coloured pixel of the drift PNG is the motion blue (or its blend with white or grey):
+    the old crimson, green and orange are gone, and x, y, psi are told apart by panel, not colour."""
+    from wheelsim.pictures import colours as C
+    from wheelsim.pictures.drift_plot import write_drift_png
+
+    t = np.linspace(0.0, 10.0, 201)
+    odo = np.stack([np.zeros_like(t), 0.3 * t, np.zeros_like(t)], axis=1)
+    growth = (t / 10.0)[:, None, None] * np.eye(3)
+    cov = growth * np.array([1e-2, 1e-3, 1e-3])
+    rng = np.random.default_rng(0)
+    ends = odo[-1] + rng.normal(size=(500, 3)) * np.sqrt([1e-2, 1e-3, 1e-3])
+    write_drift_png(tmp_path / "d.png", "bot", t, odo, np.zeros_like(odo), cov, cov * 1.05, ends, size=(900, 320))
+    rgb = np.asarray(Image.open(tmp_path / "d.png").convert("RGB")).reshape(-1, 3).astype(float)
+    chroma = rgb.max(axis=1) - rgb.min(axis=1)
+    coloured = rgb[chroma > 30]
+    assert len(coloured) > 100  # the odometry's path and end are blue
+    # hue of each coloured pixel against the motion blue's (blends with white or grey keep the hue)
+    import colorsys
+
+    hue = lambda c: colorsys.rgb_to_hsv(*(np.asarray(c, float) / 255.0))[0]  # noqa: E731
+    hues = np.array([hue(c) for c in coloured[:: max(1, len(coloured) // 2000)]])
+    assert np.all(np.abs(hues - hue(C.MOTION)) < 0.03), sorted(set(np.round(hues, 2)))

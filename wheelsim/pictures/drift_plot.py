@@ -4,8 +4,12 @@ Three panels: (1) the odometry's path with the 95 % ellipses of the true positio
 at a few times, Monte Carlo (solid) and first-order prediction (dashed), magnified by a
 stated factor when they would be too small to see; (2) the end, to true scale in mm: the
 cloud of true end positions around the odometry's mean end, with both ellipses; (3) the
-error's standard deviations against time, Monte Carlo and predicted.
+error's standard deviations against time, Monte Carlo (solid) and predicted (dashed), x, y
+and psi each in its own small panel (so no colour has to tell them apart).
 
+Colours are :mod:`colours`' (one meaning each): the odometry, which is the robot's motion as it
+believes it, in blue; everything else ink (black ellipses and lines, told apart by line
+style; grey for the truth's mean path and the cloud). Fonts and lines follow the size.
 matplotlib is imported inside the function; output is deterministic (no metadata).
 """
 
@@ -13,11 +17,13 @@ from __future__ import annotations
 
 import math
 import os
+from typing import Any
 
 import numpy as np
 
 from ..output.atomic import atomic_file
-from .plot import DPI, PATH, new_figure, rgb
+from . import colours as C
+from .plot import DPI, font_scale, new_figure
 
 CLOUD_POINTS = 5000
 """Most true end poses drawn (an evenly spaced subset of the runs beyond that)."""
@@ -46,65 +52,72 @@ def write_drift_png(path: str | os.PathLike[str], robot_name: str, t: np.ndarray
         covariances. truth_end: (B, 3) true end poses. Ground frame, m and rad.
     """
     fig = new_figure(size)
-    axes = [fig.add_axes(box) for box in ((0.05, 0.12, 0.27, 0.78), (0.38, 0.12, 0.27, 0.78), (0.70, 0.12, 0.245, 0.78))]
+    k = font_scale(size, (1500, 520))
+    fs, lw = 9.0 * k, k
+    ink, muted, motion = C.mpl(C.INK), C.mpl(C.MUTED), C.mpl(C.MOTION)
+    axes = [fig.add_axes(box) for box in ((0.05, 0.12, 0.27, 0.78), (0.38, 0.12, 0.27, 0.78))]
+    # three stacked panels sharing t: sd x, sd y (mm), sd psi (deg)
+    gap, bottom, top = 0.035, 0.12, 0.90
+    hgt = (top - bottom - 2 * gap) / 3
+    sd_axes: list[Any] = []
+    for i in range(3):
+        sd_axes.append(fig.add_axes((0.72, top - (i + 1) * hgt - i * gap, 0.26, hgt),
+                                    sharex=sd_axes[0] if sd_axes else None))
     truth_mean = odometry - error_mean
     n = len(t) - 1
     marks = sorted({int(round(i * n / MARKS)) for i in range(1, MARKS + 1)})
+    styles = (("-", "Monte Carlo 95 %", 1.2), ("--", "first-order 95 %", 1.0))
     # (1) path and magnified ellipses
     ax = axes[0]
-    ax.plot(odometry[:, 0], odometry[:, 1], color=rgb(PATH), lw=1.5, label="odometry (mean)")
-    ax.plot(truth_mean[:, 0], truth_mean[:, 1], "--", color="grey", lw=1.0, label="truth (mean)")
+    ax.plot(odometry[:, 0], odometry[:, 1], color=motion, lw=1.6 * lw, label="odometry (mean)")
+    ax.plot(truth_mean[:, 0], truth_mean[:, 1], ":", color=muted, lw=1.2 * lw, label="truth (mean)")
     span = float(np.ptp(odometry[:, :2], axis=0).max()) or 1.0
     biggest = max(float(np.sqrt(CHI2_95 * np.linalg.eigvalsh(c[:2, :2]).max())) for c in (cov[-1], predicted[-1]))
     scale = 1.0
     if biggest > 0 and biggest < 0.05 * span:
         scale = float(10 ** math.floor(math.log10(0.1 * span / biggest)))
-    for j, k in enumerate(marks):
-        for c, style, label in ((cov[k], "-", "Monte Carlo 95 %"), (predicted[k], "--", "first-order 95 %")):
-            e = _ellipse(c, truth_mean[k], scale)
-            ax.plot(e[:, 0], e[:, 1], style, color="crimson" if style == "-" else "black", lw=1.0,
-                    label=label if j == 0 else None)
-    ax.plot(*odometry[0, :2], "o", color=rgb(PATH), ms=4)
+    for j, k_mark in enumerate(marks):
+        for c, (style, label, width) in zip((cov[k_mark], predicted[k_mark]), styles, strict=True):
+            e = _ellipse(c, truth_mean[k_mark], scale)
+            ax.plot(e[:, 0], e[:, 1], style, color=ink, lw=width * lw, label=label if j == 0 else None)
+    ax.plot(*odometry[0, :2], "o", color=motion, ms=4 * lw)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(f"{robot_name}: true position around the odometry" + (f" (ellipses x{scale:g})" if scale != 1 else ""),
-                 fontsize=9)
-    ax.set_xlabel("x [m]", fontsize=9)
-    ax.set_ylabel("y [m]", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
+                 fontsize=fs)
+    ax.set_xlabel("x [m]", fontsize=fs)
+    ax.set_ylabel("y [m]", fontsize=fs)
+    ax.legend(fontsize=fs * 0.8, loc="best", framealpha=0.9)
     # (2) the end, true scale, mm around the odometry's mean end
     ax = axes[1]
     end = odometry[-1, :2]
     step = max(1, len(truth_end) // CLOUD_POINTS)
     cloud = (truth_end[::step, :2] - end) * 1000.0
-    ax.plot(cloud[:, 0], cloud[:, 1], ".", ms=2, color="grey", alpha=0.5, label=f"true end poses ({len(truth_end)} runs)")
-    for c, style, label in ((cov[-1], "-", "Monte Carlo 95 %"), (predicted[-1], "--", "first-order 95 %")):
+    ax.plot(cloud[:, 0], cloud[:, 1], ".", ms=2 * lw, color=muted, alpha=0.4, label=f"true end poses ({len(truth_end)} runs)")
+    for c, (style, label, width) in zip((cov[-1], predicted[-1]), styles, strict=True):
         e = (_ellipse(c, truth_mean[-1]) - end) * 1000.0
-        ax.plot(e[:, 0], e[:, 1], style, color="crimson" if style == "-" else "black", lw=1.2, label=label)
-    ax.plot(0, 0, "+", color=rgb(PATH), ms=10, mew=2, label="odometry's end")
+        ax.plot(e[:, 0], e[:, 1], style, color=ink, lw=(width + 0.2) * lw, label=label)
+    # a filled plus with a white rim, on top: it stays visible inside the cloud
+    ax.plot(0, 0, "P", color=motion, ms=11 * lw, mec=C.mpl(C.PAPER), mew=1.2 * lw, zorder=5, label="odometry's end")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_title(f"the end, t = {t[-1]:g} s (true scale)", fontsize=9)
-    ax.set_xlabel("x - x_odometry [mm]", fontsize=9)
-    ax.set_ylabel("y - y_odometry [mm]", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
-    # (3) standard deviations over time
-    ax = axes[2]
-    twin = ax.twinx()
-    for i, (name, colour) in enumerate((("x", "tab:blue"), ("y", "tab:green"))):
-        ax.plot(t, np.sqrt(cov[:, i, i]) * 1000, "-", color=colour, lw=1.2, label=f"sd {name} [mm]")
-        ax.plot(t, np.sqrt(predicted[:, i, i]) * 1000, "--", color=colour, lw=1.0)
-    twin.plot(t, np.degrees(np.sqrt(cov[:, 2, 2])), "-", color="tab:orange", lw=1.2, label="sd psi [deg]")
-    twin.plot(t, np.degrees(np.sqrt(predicted[:, 2, 2])), "--", color="tab:orange", lw=1.0)
-    ax.set_xlabel("t [s]", fontsize=9)
-    ax.set_ylabel("sd x, y [mm]", fontsize=9)
-    twin.set_ylabel("sd psi [deg]", fontsize=9)
-    ax.set_title("error sd: Monte Carlo (solid), first-order (dashed)", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    lines = ax.get_legend_handles_labels()
-    more = twin.get_legend_handles_labels()
-    ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper left")
-    for a in axes + [twin]:
-        a.tick_params(labelsize=8)
+    ax.set_title(f"the end, t = {t[-1]:g} s (true scale)", fontsize=fs)
+    ax.set_xlabel("x - x_odometry [mm]", fontsize=fs)
+    ax.set_ylabel("y - y_odometry [mm]", fontsize=fs)
+    ax.legend(fontsize=fs * 0.8, loc="best", framealpha=0.9)
+    # (3) standard deviations over time, one quantity per panel
+    for i, (a, unit, factor) in enumerate(zip(sd_axes, ("sd x [mm]", "sd y [mm]", "sd psi [deg]"),
+                                              (1000.0, 1000.0, 180.0 / math.pi), strict=True)):
+        a.plot(t, np.sqrt(cov[:, i, i]) * factor, "-", color=ink, lw=1.2 * lw, label="Monte Carlo")
+        a.plot(t, np.sqrt(predicted[:, i, i]) * factor, "--", color=ink, lw=1.0 * lw, label="first order")
+        a.set_ylabel(unit, fontsize=fs * 0.9)
+        a.set_ylim(bottom=0.0)
+        if i < 2:
+            a.tick_params(labelbottom=False)
+    sd_axes[0].set_title("error sd: Monte Carlo (solid), first-order (dashed)", fontsize=fs)
+    sd_axes[0].legend(fontsize=fs * 0.75, loc="upper left", frameon=False)
+    sd_axes[-1].set_xlabel("t [s]", fontsize=fs)
+    for a in axes + sd_axes:
+        a.grid(True, color=C.mpl(C.GRID), linewidth=0.8 * lw)
+        a.set_axisbelow(True)
+        a.tick_params(labelsize=fs * 0.85)
     with atomic_file(os.fspath(path), "wb") as f:
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
