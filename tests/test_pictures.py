@@ -916,3 +916,30 @@ def test_drift_png_speaks_the_palette_only(tmp_path) -> None:
     hue = lambda c: colorsys.rgb_to_hsv(*(np.asarray(c, float) / 255.0))[0]  # noqa: E731
     hues = np.array([hue(c) for c in coloured[:: max(1, len(coloured) // 2000)]])
     assert np.all(np.abs(hues - hue(C.MOTION)) < 0.03), sorted(set(np.round(hues, 2)))
+
+
+@pytest.mark.parametrize("size", [(200, 200), (1920, 1080), (120, 120), (400, 130)])
+def test_every_gif_label_is_inside_the_frame(tmp_path, size: tuple[int, int]) -> None:
+    from wheelsim.pictures.animate import still_figure
+
+    traj, robot = closed_form(MECANUM, [1.0, 2.0, 2.0, 1.0], T=3.0)
+    robot = robot.model_copy(update={"name": "a_robot_with_a_long_name"})
+    write_gif(traj, robot, tmp_path / "g.gif", size=size, max_frames=2)
+    (first, last), _ = frames_of((tmp_path / "g.gif").read_bytes())
+    # nothing drawn touches the frame's edge: a clipped label would (its glyphs cut at the border)
+    for frame in (first, last):
+        edges = np.concatenate([frame[0], frame[-1], frame[:, 0], frame[:, -1]])
+        assert np.all(edges == 255), size
+    # and every text of the still picture lies inside it, the title clear of the clock's corner
+    fp = draw.footprint(robot)
+    rows = draw.extent_rows(traj.pose)
+    fig, ax, *_ = still_figure(traj, robot, fp, draw.trajectory_angles(robot, fp, traj, rows), rows, size,
+                               clock_px=60.0)
+    renderer = fig.canvas.get_renderer()
+    texts = [ax.xaxis.label, ax.yaxis.label, *fig.texts]
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):  # the ticks in view are drawn
+        texts += [tick.label1 for tick in axis.get_major_ticks() if lo <= tick.get_loc() <= hi and tick.label1.get_text()]
+    for text in texts:
+        box = text.get_window_extent(renderer)
+        assert 0 <= box.x0 and box.x1 <= size[0] and 0 <= box.y0 and box.y1 <= size[1], (text.get_text(), box, size)
+    assert fig.texts[0].get_window_extent(renderer).x1 <= size[0] - 60.0

@@ -216,8 +216,63 @@ class _PixelMap:
         return out
 
 
+FRAME_PAD_PX = 2.0
+"""Every label of the still picture stays at least this many pixels inside the frame."""
+
+
+def still_figure(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
+                 size: tuple[int, int], reference: np.ndarray | None = None, clock_px: float = 0.0
+                 ) -> tuple[Any, Any, tuple[float, float, float, float], float, float, np.ndarray, np.ndarray]:
+    """The GIF's still picture, drawn: (figure, path axes, limits (m), axes width (px), font scale,
+    the path's rows and the breaks between them (:func:`plot.path_rows`)).
+
+    Margins start from the font's size and are then widened by what the drawn labels need
+    (tick labels, axis labels, the title), measured, so every label is inside the frame at
+    any size, 120 x 120 to 4096 x 4096 pixels: at small sizes matplotlib's fixed paddings
+    (in points) outgrow margins scaled by the font alone. The title (the robot's name) ends
+    before the ``clock_px`` pixels the frames' clock takes at the top right, shortened with
+    an ellipsis when the name is too long for that.
+    """
+    w, h = size
+    k = plot.font_scale(size, (480, 480))
+    fontsize = 9.0 * k
+    em = plot.em_px(fontsize)
+    # margins in pixels: left, bottom, right, top (tick labels, axis labels, the title band)
+    margins = [5.6 * em, 3.4 * em, 1.2 * em, 2.2 * em]
+    for attempt in range(3):
+        fig = plot.new_figure(size)
+        left, bottom, right, top = margins[0] / w, margins[1] / h, margins[2] / w, margins[3] / h
+        ax = fig.add_axes((left, bottom, 1 - left - right, 1 - bottom - top))
+        aw, ah = (1 - left - right) * w, (1 - bottom - top) * h
+        box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles), reference)
+        limits = draw.equal_limits(box, aw / ah, minimum=4 * fp.size / 3)
+        rows, breaks = plot.path_rows(traj, limits, (aw, ah))
+        plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k, breaks=breaks)
+        plot.reference_line(ax, reference, limits, aw, k)
+        title = fig.text(left, 1 - 0.3 * em / h, robot.name, fontsize=fontsize * 1.1, ha="left", va="top")
+        _fit_title(fig, title, robot.name, w - clock_px - 0.5 * em)
+        fig.canvas.draw()
+        tight = ax.get_tightbbox(fig.canvas.get_renderer())
+        # how far the axes' labels reach beyond the frame (less the pad), each side, in pixels
+        over = [FRAME_PAD_PX - tight.x0, FRAME_PAD_PX - tight.y0, tight.x1 - (w - FRAME_PAD_PX),
+                tight.y1 - (h - margins[3] + 0.2 * em)]
+        if max(over) <= 0 or attempt == 2:
+            break
+        margins = [m + max(0.0, o) for m, o in zip(margins, over, strict=True)]
+    return fig, ax, limits, aw, k, rows, breaks
+
+
+def _fit_title(fig: Any, title: Any, name: str, right_px: float) -> None:
+    """Shorten ``title`` (a figure text showing ``name``) with an ellipsis until it ends left of ``right_px``."""
+    renderer = fig.canvas.get_renderer()
+    text = name
+    while len(text) > 1 and title.get_window_extent(renderer).x1 > right_px:
+        text = text[:-1]
+        title.set_text(text.rstrip() + "\u2026")
+
+
 def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.ndarray, ext_rows: np.ndarray,
-                size: tuple[int, int], reference: np.ndarray | None = None
+                size: tuple[int, int], reference: np.ndarray | None = None, clock_px: float = 0.0
                 ) -> tuple[Any, _PixelMap, float, float, np.ndarray, np.ndarray]:
     """Render the still parts once with matplotlib.
 
@@ -230,22 +285,7 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
     from PIL import Image
 
     w, h = size
-    fig = plot.new_figure(size)
-    k = plot.font_scale(size, (480, 480))
-    fontsize = 9.0 * k
-    em = plot.em_px(fontsize)
-    # Margins in font heights: tick labels, axis labels and the title band scale together.
-    left, bottom = 5.6 * em / w, 3.4 * em / h
-    right, top = 1.2 * em / w, 2.2 * em / h
-    ax = fig.add_axes((left, bottom, 1 - left - right, 1 - bottom - top))
-    aw, ah = (1 - left - right) * w, (1 - bottom - top) * h
-    box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles), reference)
-    limits = draw.equal_limits(box, aw / ah, minimum=4 * fp.size / 3)
-    rows, breaks = plot.path_rows(traj, limits, (aw, ah))
-    plot.path_axes(ax, traj, limits, faint=True, fontsize=fontsize, rows=rows, lw=k, breaks=breaks)
-    plot.reference_line(ax, reference, limits, aw, k)
-    fig.text(left, 1 - 0.3 * em / h, f"{robot.name}", fontsize=fontsize * 1.1, ha="left", va="top")
-    fig.canvas.draw()
+    fig, ax, limits, aw, k, rows, breaks = still_figure(traj, robot, fp, angles, ext_rows, size, reference, clock_px)
     rgba = np.asarray(fig.canvas.buffer_rgba())
     if rgba.shape[:2] != (h, w):  # pragma: no cover - Agg renders exactly figsize * dpi
         raise OptionError(f"rendered {rgba.shape[1]}x{rgba.shape[0]} instead of {w}x{h}", source="--size")
@@ -317,8 +357,16 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             return draw.trajectory_angles(robot, fp, traj, r)
         return draw.path_angles(robot, fp, traj.twist[r], np.asarray(theta)[r])
 
+    scale = plot.font_scale(size, (480, 480))
+    font = ImageFont.load_default(size=max(8, round(14 * scale)))
+    # The clock sits in the title band at the top right, clear of the axes and their ticks;
+    # the title keeps clear of its widest reading.
+    clock_right = (size[0] - round(6 * scale), round(4 * scale))
+    suffix = f"  ({played:g}x)" if played != 1.0 else ""
+    widest = max((f"t = {traj.t[r]:.2f} s{suffix}" for r in (0, -1)), key=lambda text: font.getlength(text))
+    clock_px = font.getlength(widest) + 6 * scale + 3
     bg, pix, scale, mpp, trail_rows, trail_breaks = _background(traj, robot, fp, angles_at(ext_rows), ext_rows,
-                                                                size, reference)
+                                                                size, reference, clock_px)
     small = draw.wheel_pixels(fp, mpp)
     factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
     fpd = draw.enlarged(fp, factor)
@@ -343,9 +391,6 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     outline = np.where(draw.skidding(robot, traj, rows), INDEX["skid"], INDEX["paper"])
     skid_width = max(2, round(3 * scale))
     trail_width = max(1, round(2 * scale))
-    font = ImageFont.load_default(size=max(8, round(14 * scale)))
-    # The clock sits in the title band at the top right, clear of the axes and their ticks.
-    clock_right = (size[0] - round(6 * scale), round(4 * scale))
 
     canvas = bg.copy()  # background plus the trail so far
     previous: np.ndarray | None = None
@@ -382,7 +427,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
             for j in np.flatnonzero(has_arrow[k]):
                 d.polygon(_flat(arrows[k, j]), fill=INDEX["spin"])
             d.polygon(_flat(heading[k]), fill=INDEX["heading"])
-            text = f"t = {traj.t[row]:.2f} s" + (f"  ({played:g}x)" if played != 1.0 else "")
+            text = f"t = {traj.t[row]:.2f} s{suffix}"
             box = d.textbbox(clock_right, text, font=font, anchor="ra")
             d.rectangle((box[0] - 3, box[1] - 2, box[2] + 3, box[3] + 2), fill=INDEX["paper"])
             d.text(clock_right, text, fill=INDEX["text"], font=font, anchor="ra")
