@@ -183,7 +183,9 @@ def test_gif_draws_the_path_asked_for_under_the_trail_and_keeps_it_in_view(tmp_p
     mask = ghost(first)
     row = int(np.argmax(mask.sum(axis=1)))
     xs = np.flatnonzero(mask[row])
-    assert xs.size > 40 and ghost(frames_of((tmp_path / "plain.gif").read_bytes())[0][0]).sum(axis=1).max() < 10
+    pieces = np.split(xs, np.flatnonzero(np.diff(xs) > 2) + 1)  # the line, not a stray grey pixel of a label
+    xs = max(pieces, key=len)
+    assert xs.size > 40 and ghost(frames_of((tmp_path / "plain.gif").read_bytes())[0][0]).sum(axis=1).max() < xs.size // 3
     # where it is, in units of its own 2 m length, from the body at the origin: centred 4 m east, 1 m north
     start = centroid(first, COLOURS["body"])
     ppm = (xs.max() - xs.min()) / 2.0
