@@ -338,3 +338,22 @@ def test_sinc_matches_an_exact_rational_series(top):
         q = Fraction(x)
         ref = float(sum(Fraction((-1) ** k, math.factorial(2 * k + 1)) * q ** (2 * k) for k in range(20)))
         assert abs(y - ref) <= math.ulp(ref), (x, y, ref)
+
+
+def test_exact_scratch_kept_between_calls_leaves_no_trace():
+    """The exact integrator keeps its scratch buffers for the next call of the same shape (a
+    drift study calls it thousands of times). Every one must be written before it is read:
+    with all of them poisoned by NaN between two calls, the second gives the first's numbers,
+    for blocks of every length, and so does a call after one on other twists."""
+    from wheelsim.simulation import integrate as module
+
+    rng = np.random.default_rng(3)
+    first, other = (rng.normal(0.0, 0.3, (5, 7000, 3)) for _ in range(2))  # 7000 steps: the last block short
+    expected = integrate(first, 0.1, (1.0, -2.0, 0.5))
+    kept = [buf for bufs in module._SCRATCH.sets.values() for buf in bufs]
+    assert kept  # the buffers are kept, so the poison below reaches them
+    for buf in kept:
+        buf.fill(np.nan)
+    assert np.array_equal(integrate(first, 0.1, (1.0, -2.0, 0.5)), expected)
+    integrate(other * 40.0, 0.1, (3.0, 1.0, -7.0))
+    assert np.array_equal(integrate(first, 0.1, (1.0, -2.0, 0.5)), expected)

@@ -43,6 +43,7 @@ Headings within a block are summed with a vectorised compensated (TwoSum) cumula
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable
 from typing import Literal
 
@@ -241,6 +242,26 @@ def _by_groups(scheme: Callable[..., np.ndarray], twists: tuple[np.ndarray, ...]
     return out
 
 
+_SCRATCH = threading.local()
+SCRATCH_SETS = 2
+"""Sets of scratch buffers kept per thread (a batch's full groups and its last one)."""
+
+
+def _scratch(key: tuple[object, ...], make: Callable[[], tuple[np.ndarray, ...]]) -> tuple[np.ndarray, ...]:
+    """The scratch buffers of ``key`` (scheme and shape), made once per thread and reused by
+    the next call of the same shape. Callers that integrate many small batches (a drift study:
+    thousands of calls) would otherwise get fresh memory from the system each call, and its
+    page faults cost a quarter of their time. At most SCRATCH_SETS sets of ~CHUNK numbers each
+    are kept; every buffer is overwritten before it is read."""
+    cache: dict[tuple[object, ...], tuple[np.ndarray, ...]] = _SCRATCH.__dict__.setdefault("sets", {})
+    found = cache.get(key)
+    if found is None:
+        if len(cache) >= SCRATCH_SETS:
+            cache.pop(next(iter(cache)))
+        found = cache[key] = make()
+    return found
+
+
 def _blocks(batch: int, n: int) -> tuple[int, range]:
     """Steps per block m for B robots (B m ~ CHUNK numbers), and the block starts."""
     m = max(MIN_BLOCK, CHUNK // max(batch, 1))
@@ -298,10 +319,11 @@ def _exact(z: np.ndarray, h: float, eta0: np.ndarray, out: np.ndarray) -> np.nda
     out[:, 0] = eta0
     psi, xs, ys = _Sum(eta0[:, 2]), _Sum(eta0[:, 0]), _Sum(eta0[:, 1])
     m, starts = _blocks(nb, n)
-    cum = np.empty((nb, m + 1))  # heading change from block start, at step starts and the block end
-    half, scale, loc, c, s, work = (np.empty((nb, m)) for _ in range(6))
-    rot, disp = np.empty((nb, m), complex), np.empty((nb, m), complex)
-    block = np.empty((nb, m, 3))  # poses of a block, copied out in one write
+    # cum: heading change from block start, at step starts and the block end; block: poses of
+    # a block, copied out in one write
+    cum, half, scale, loc, c, s, work, rot, disp, block = _scratch(("exact", nb, m), lambda: (
+        np.empty((nb, m + 1)), *(np.empty((nb, m)) for _ in range(6)),
+        np.empty((nb, m), complex), np.empty((nb, m), complex), np.empty((nb, m, 3))))
     # u and v side by side in memory read as one complex u + i v, with no copy
     uv = z[..., :2].view(complex)[..., 0] if z.strides[-1] == z.itemsize else None
     for k0 in starts:
