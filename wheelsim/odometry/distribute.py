@@ -72,17 +72,26 @@ def run_study(study: Study, runs: int, workers: int | None = None, scheduler: st
 
 
 def _start_method() -> Any:
-    """Dask configuration under which a local cluster's worker processes start by forkserver
-    where the platform has it: a clean single-threaded server that has imported Dask once
-    forks each worker, which starts and stops in a fraction of the time of a fresh
-    interpreter per worker (spawn, Dask's default), the fixed cost of every ``workers`` study."""
+    """Dask configuration for a study's local cluster.
+
+    Its worker processes start by forkserver where the platform has it: a clean
+    single-threaded server that has imported Dask once forks each worker, which starts and
+    stops in a fraction of the time of a fresh interpreter per worker (spawn, Dask's
+    default), the fixed cost of every ``workers`` study. And they keep glibc's own trimming
+    of freed memory: Dask's MALLOC_TRIM_THRESHOLD_ of 64 KiB, meant for long-lived clusters,
+    hands every freed array back to the system and makes the next one fresh pages, which
+    cost a study's worker about a tenth of its time.
+    """
     import multiprocessing
 
     import dask
 
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return dask.config.set({})
-    return dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"})
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    config: dict[str, Any] = {"distributed.nanny.pre-spawn-environ": environ}
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        config["distributed.worker.multiprocessing-method"] = "forkserver"
+    return dask.config.set(config)
 
 
 def _on(client: Any, study: Study, blocks: list[tuple[int, int]], workers: int) -> Moments:
