@@ -10,7 +10,8 @@
 (c) ``run --no-csv`` (PNG and GIF) at 1e3, 1e5 and 1e7 steps: wall time and peak RSS.
 (d) the same for a path that retraces itself: the mecanum driving a 1.67 m circle (twist
     0.5, 0, 0.3; dt 0.01), 1e7 steps being 4,800 laps; beside it, ``simulate`` alone in a
-    fresh process, so "beyond the simulation" is the run's wall time minus that.
+    fresh process, so "beyond the simulation" is the run's wall time minus that, and the same
+    run with --no-png --no-gif, so "pictures" is what they add (best of two runs each).
     Target: that difference grows no more than 3x from 1e3 to 1e7 steps.
 
 Run: make bench (or .venv/bin/python bench/bench_outputs.py [--quick]).
@@ -116,24 +117,26 @@ print(time.perf_counter() - t)
 def retraced(quick: bool) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         print("(d) run --no-csv (PNG + GIF) of a circle retraced (mecanum, twist 0.5,0,0.3, dt 0.01):")
-        print(f"    {'steps':>10s} {'laps':>6s} {'wall':>7s} {'simulate':>9s} {'beyond':>7s} {'peak RSS':>9s}")
+        print(f"    {'steps':>10s} {'laps':>6s} {'wall':>7s} {'simulate':>9s} {'beyond':>7s} {'peak RSS':>9s}"
+              f"   {'no pictures':>11s} {'pictures':>9s}")
         first = None
         for steps in (1_000, 100_000) if quick else (1_000, 100_000, 10_000_000):
             sim = float(subprocess.run([sys.executable, "-c", SIMULATE_ONLY, MECANUM, str(steps)], cwd=ROOT,
                                        capture_output=True, text=True, check=True).stdout)
-            wall, rss = timed_run(["run", MECANUM, "--twist", "0.5,0,0.3", "--dt", "0.01",
-                                   "--duration", f"{steps * 0.01:g}", "--out", tmp, "--no-csv"])
+            args = ["run", MECANUM, "--twist", "0.5,0,0.3", "--dt", "0.01", "--duration", f"{steps * 0.01:g}",
+                    "--out", tmp, "--no-csv"]
+            # best of two (the machine is shared): the run, and the same run without its pictures
+            (wall, rss), (plain, plain_rss) = (min(timed_run(a) for _ in range(2)) for a in
+                                               (args, args + ["--no-png", "--no-gif"]))
             beyond = wall - sim
             first = first or beyond
             laps = steps * 0.01 * 0.3 / (2 * np.pi)
             print(f"    {steps:>10,} {laps:6.0f} {wall:6.1f}s {sim:8.2f}s {beyond:6.1f}s {rss:7.0f} MB"
-                  f"   ({beyond / first:.2f}x the 1e3 run; target <= 3)")
-        # what the pictures add to the run's memory, against the budget's coefficient
-        _, plain = timed_run(["run", MECANUM, "--twist", "0.5,0,0.3", "--dt", "0.01",
-                              "--duration", f"{steps * 0.01:g}", "--out", tmp, "--no-csv", "--no-png", "--no-gif"])
+                  f"   {plain:10.1f}s {wall - plain:8.1f}s   ({beyond / first:.2f}x the 1e3 run beyond the "
+                  "simulation; target <= 3)")
         from wheelsim.output.budget import PICTURE_BYTES_PER_STEP
 
-        print(f"    pictures add {(rss - plain) * 2**20 / steps:.1f} bytes a step at {steps:,} steps "
+        print(f"    pictures add {(rss - plain_rss) * 2**20 / steps:.1f} bytes a step at {steps:,} steps "
               f"(budget.PICTURE_BYTES_PER_STEP = {PICTURE_BYTES_PER_STEP})")
 
 

@@ -177,24 +177,32 @@ def _first_visits(xy: np.ndarray, rows: np.ndarray | None, scale: float, origin:
         r = slice(a, b + 1) if rows is None else rows[a: b + 1]
         px, py = (x[r] - origin[0]) * f, (y[r] - origin[1]) * f  # in cells, from the bitmap's origin
         dx, dy = px[1:] - px[:-1], py[1:] - py[:-1]
-        count = np.ceil(np.hypot(dx, dy) / step)
-        k = max(1, int(count.max()))
-        if k == 1:  # segments shorter than the spacing: their first points are the samples
-            qx, qy, seg = px[:-1], py[:-1], np.arange(b - a)
-        elif k <= 8:  # every segment sampled at the same k fractions (no gathers)
-            frac = (np.arange(k) / k)[None, :]
-            qx = (px[:-1, None] + frac * dx[:, None]).ravel()
-            qy = (py[:-1, None] + frac * dy[:, None]).ravel()
-            seg = np.repeat(np.arange(b - a), k)
+        m = b - a
+        k = max(1, math.ceil(math.sqrt(float(np.max(dx * dx + dy * dy))) / step))
+        if k <= 8:
+            # every segment sampled at the same k fractions, straight into int32 cell indices
+            # (what the bitmap needs; 2^25 cells fit), sample j of the chunk in segment j // k
+            ix = np.empty((m + 1, k), np.int32)
+            iy = np.empty((m + 1, k), np.int32)
+            for j in range(k):
+                ix[:m, j] = px[:-1] + (j / k) * dx if j else px[:-1]
+                iy[:m, j] = py[:-1] + (j / k) * dy if j else py[:-1]
+            ix[m], iy[m] = px[-1], py[-1]  # the segment's last end (a sample only at the path's end)
+            tail = k if b == nseg else 0
+            ix, iy = ix.ravel()[: m * k + (1 if tail else 0)], iy.ravel()[: m * k + (1 if tail else 0)]
+            seg = None
         else:  # long jumps: each segment its own number of samples
-            c = np.maximum(1, count).astype(np.int64)
-            seg = np.repeat(np.arange(b - a), c)
+            c = np.maximum(1, np.ceil(np.hypot(dx, dy) / step)).astype(np.int64)
+            seg = np.repeat(np.arange(m), c)
             frac = (np.arange(seg.size) - np.repeat(np.cumsum(c) - c, c)) / c[seg]
             qx, qy = px[:-1][seg] + frac * dx[seg], py[:-1][seg] + frac * dy[seg]
-        if b == nseg:  # the path's last point is a sample of its last segment
-            qx, qy, seg = np.r_[qx, px[-1]], np.r_[qy, py[-1]], np.r_[seg, b - a - 1]
+            if b == nseg:  # the path's last point is a sample of its last segment
+                qx, qy, seg = np.r_[qx, px[-1]], np.r_[qy, py[-1]], np.r_[seg, m - 1]
+            ix, iy = qx.astype(np.int32), qy.astype(np.int32)
         # within [1, shape - 2] (the bitmap's margin of one cell), also for a point beyond ``limits``
-        ids = (np.clip(qx.astype(np.int64), 1, shape[0] - 2) * ny + np.clip(qy.astype(np.int64), 1, ny - 2))
+        np.clip(ix, 1, shape[0] - 2, out=ix)
+        np.clip(iy, 1, ny - 2, out=iy)
+        ids = ix * np.int32(ny) + iy
         new = np.flatnonzero(~seen[ids])
         while new.size:
             part = new[:RETRACE_PART]
@@ -203,7 +211,8 @@ def _first_visits(xy: np.ndarray, rows: np.ndarray | None, scale: float, origin:
             if part.size == 0:
                 continue
             _, first = np.unique(ids[part], return_index=True)  # the first sample in each new cell
-            kept = np.unique(seg[part[first]])
+            where = part[first]
+            kept = np.unique(np.minimum(where // k, m - 1) if seg is None else seg[where])
             keep[kept + a] = True
             _mark(seen, ny, px[kept], py[kept], dx[kept], dy[kept])
     return keep
