@@ -945,3 +945,50 @@ def test_every_gif_label_is_inside_the_frame(tmp_path, size: tuple[int, int]) ->
         box = text.get_window_extent(renderer)
         assert 0 <= box.x0 and box.x1 <= size[0] and 0 <= box.y0 and box.y1 <= size[1], (text.get_text(), box, size)
     assert fig.texts[0].get_window_extent(renderer).x1 <= size[0] - 60.0
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in __import__("pathlib").Path("robots").glob("*.yaml")))
+def test_layout_arrows_and_labels_hide_no_wheel_label_or_other_arrow(name: str) -> None:
+    """Every robots/ layout, measured on the drawn figure with matplotlib's own path geometry:
+    a push arrow crosses no wheel but its own and no other arrow; a wheel label covers no
+    wheel and no arrow, and no other label."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.path import Path as MPath
+    from matplotlib.text import Annotation
+
+    from wheelsim.pictures import colours as C
+    from wheelsim.pictures.plot import figure_layout
+
+    robot = parse_robot(open(f"robots/{name}.yaml").read())
+    fig = figure_layout(robot)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    to_px = ax.transData.transform
+    tyres = [c for c in ax.collections if isinstance(c, PolyCollection) and c.get_zorder() == 2][0]
+    wheels = [MPath(to_px(p.vertices)) for p in tyres.get_paths()]
+    w = robot.arrays()
+    centres = to_px(np.stack([w.dx, w.dy], axis=1))
+    arrows = [a for a in ax.texts if isinstance(a, Annotation) and a.arrow_patch is not None
+              and np.allclose(a.arrow_patch.get_edgecolor()[:3], C.mpl(C.MOTION))]
+    assert len(arrows) == sum(w.driven and w.type.value != "castor" for w in robot.wheels)
+    segments = [to_px(np.array([a.xyann, a.xy], float)) for a in arrows]
+    for seg in segments:
+        line = MPath(seg)
+        own = int(np.argmin([np.min(np.hypot(*(np.linspace(seg[0], seg[1], 50) - c).T)) for c in centres]))
+        for j, wheel in enumerate(wheels):
+            if j != own:
+                assert not line.intersects_path(wheel, filled=True), (name, own, j)
+    for i, s in enumerate(segments):
+        for t in segments[i + 1:]:
+            assert not MPath(s).intersects_path(MPath(t), filled=False), name
+    labels = [t.get_bbox_patch().get_window_extent() for t in ax.texts
+              if not isinstance(t, Annotation) and t.get_bbox_patch() is not None]
+    assert len(labels) == len(robot.wheels)
+    for k, box in enumerate(labels):
+        outline = MPath([(box.x0, box.y0), (box.x1, box.y0), (box.x1, box.y1), (box.x0, box.y1), (box.x0, box.y0)])
+        for wheel in wheels:
+            assert not outline.intersects_path(wheel, filled=True), (name, k)
+        for seg in segments:
+            assert not MPath(seg).intersects_bbox(box, filled=True), (name, k)
+        for other in labels[k + 1:]:
+            assert not box.overlaps(other), (name, k)

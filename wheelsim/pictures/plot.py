@@ -601,34 +601,178 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
 
 
-def _label_spot(centre: np.ndarray, outward: np.ndarray, avoid_dirs: list[np.ndarray], reach: float) -> np.ndarray:
-    """Where a wheel's label goes: as outward as possible, at least 50 degrees from ``avoid_dirs``."""
-    best, best_score = None, -math.inf
-    for ang in np.radians(np.arange(0, 360, 15)):
-        d = np.array([math.cos(ang), math.sin(ang)])
-        if any(np.dot(d, a) > math.cos(math.radians(50)) for a in avoid_dirs):
-            continue
-        score = float(np.dot(d, outward))
-        if score > best_score:
-            best, best_score = d, score
-    d = outward if best is None else best
-    return centre + d * reach
+# -- the layout picture: arrows and labels placed where they hide nothing -------------------
+
+Segment = tuple[np.ndarray, np.ndarray]
+Box = tuple[float, float, float, float]
+"""xmin, xmax, ymin, ymax (m, body frame)."""
 
 
-def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[int, int] = (640, 640)) -> None:
-    """Write the robot's layout seen from above (for ``wheelsim info ROBOT --png FILE``), atomically.
+def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-300), 0.0, 1.0))
+    return float(np.hypot(*(p - (a + t * ab))))
 
-    Body frame B drawn with x (forward) to the right and y (left) up. Each wheel
-    to scale at (dx, dy, theta) with its roller stripes, its number and name (file order =
-    matrix rows = --omega order), and a blue arrow for the direction its contact patch pushes
-    the body when it spins forward (positive omega): along x_c + tan(phi) y_c for rollers (the
-    direction of its row of M), along x_c for fixed and steered wheels. Castors push nothing.
-    Labels sit beside each wheel away from its arrow and its tyre.
+
+def _segments_cross(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> bool:
+    def side(p: np.ndarray, q: np.ndarray, r: np.ndarray) -> float:
+        return float((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+
+    return side(a, b, c) * side(a, b, d) < 0 and side(c, d, a) * side(c, d, b) < 0
+
+
+def segment_distance(s: Segment, t: Segment) -> float:
+    """Shortest distance between two segments (0 when they cross), m."""
+    if _segments_cross(s[0], s[1], t[0], t[1]):
+        return 0.0
+    return min(_point_segment(s[0], *t), _point_segment(s[1], *t), _point_segment(t[0], *s), _point_segment(t[1], *s))
+
+
+def _inside(p: np.ndarray, poly: np.ndarray) -> bool:
+    """Whether ``p`` is inside the convex polygon ``poly`` (either winding)."""
+    e = np.roll(poly, -1, axis=0) - poly
+    cross = e[:, 0] * (p[1] - poly[:, 1]) - e[:, 1] * (p[0] - poly[:, 0])
+    return bool(np.all(cross >= 0) or np.all(cross <= 0))
+
+
+def polygon_distance(s: Segment, poly: np.ndarray) -> float:
+    """Shortest distance from segment ``s`` to the convex polygon ``poly`` (0 when they meet), m."""
+    if _inside(s[0], poly) or _inside(s[1], poly):
+        return 0.0
+    return min(segment_distance(s, (poly[i], poly[(i + 1) % len(poly)])) for i in range(len(poly)))
+
+
+def _box_polygon(b: Box) -> np.ndarray:
+    return np.array([[b[0], b[2]], [b[1], b[2]], [b[1], b[3]], [b[0], b[3]]])
+
+
+def _near(b: Box, points: np.ndarray, margin: float) -> bool:
+    """Whether the bounding box of ``points`` (P, 2) comes within ``margin`` of box ``b`` (a cheap first test)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    return bool(lo[0] - margin < b[1] and b[0] < hi[0] + margin and lo[1] - margin < b[3] and b[2] < hi[1] + margin)
+
+
+def _box_meets(b: Box, poly: np.ndarray, margin: float) -> bool:
+    """Whether box ``b`` comes within ``margin`` of the convex polygon ``poly``."""
+    if not _near(b, poly, margin):
+        return False
+    corners = _box_polygon(b)
+    if any(_inside(c, poly) for c in corners) or any(_inside(v, corners) for v in poly):
+        return True
+    return any(polygon_distance((poly[i], poly[(i + 1) % len(poly)]), corners) < margin for i in range(len(poly)))
+
+
+ARROW_SCALES = (1.0, 0.85, 0.7, 0.55, 0.45, 0.35)
+"""Lengths tried for the push arrows, as fractions of the nominal one (longest first)."""
+
+
+def place_arrows(centres: np.ndarray, dirs: dict[int, np.ndarray], wheels: np.ndarray, nominal: float,
+                 margin: float, obstacles: list[np.ndarray], limits: Box) -> dict[int, Segment]:
+    """Push arrows (tail, tip) in B for the wheels in ``dirs`` (unit directions), hiding nothing.
+
+    An arrow starts at its wheel's centre and points along its push; no arrow may come within
+    ``margin`` of another wheel (``wheels`` (n, 4, 2)), of another arrow or of an
+    ``obstacles`` polygon (the body axes' labels), nor leave ``limits``. All arrows share one
+    length when one fits (the longest of :data:`ARROW_SCALES` x ``nominal``); otherwise each
+    takes, in file order, the first free placement of: shorter from its centre, ending at its
+    centre (the tail outside), centred on it; the least crowded one when none is free.
     """
+    def tip_segment(i: int, scale: float, mode: str) -> Segment:
+        c, d, L = centres[i], dirs[i], nominal * scale
+        if mode == "to":
+            return (c - d * L, c.copy())
+        if mode == "through":
+            return (c - d * L / 2, c + d * L / 2)
+        return (c.copy(), c + d * L)
+
+    def clashes(i: int, seg: Segment, placed: dict[int, Segment]) -> int:
+        n = sum(polygon_distance(seg, wheels[j]) < margin for j in range(len(wheels)) if j != i)
+        n += sum(segment_distance(seg, other) < margin for other in placed.values())
+        n += sum(polygon_distance(seg, poly) < margin for poly in obstacles)
+        inside = all(limits[0] <= p[0] <= limits[1] and limits[2] <= p[1] <= limits[3] for p in seg)
+        return n + (0 if inside else 1)
+
+    for scale in ARROW_SCALES:  # one length for all, from their centres: the picture stays regular
+        placed: dict[int, Segment] = {}
+        for i in dirs:
+            seg = tip_segment(i, scale, "from")
+            if clashes(i, seg, placed):
+                break
+            placed[i] = seg
+        else:
+            return placed
+    options = [(s, "from") for s in ARROW_SCALES[:3]] + [(s, m) for s in ARROW_SCALES[:3] for m in ("to", "through")]
+    options += [(s, m) for s in ARROW_SCALES[3:] for m in ("from", "to", "through")]
+    placed = {}
+    for i in dirs:
+        scored = [(clashes(i, tip_segment(i, s, m), placed), k) for k, (s, m) in enumerate(options)]
+        best = min(scored)[1]
+        placed[i] = tip_segment(i, *options[best])
+    return placed
+
+
+def place_labels(centres: np.ndarray, sizes: list[tuple[float, float]], wheels: np.ndarray,
+                 arrows: list[Segment], obstacles: list[np.ndarray], reach: float, margin: float,
+                 limits: Box, body: np.ndarray | None = None) -> list[Box]:
+    """A box (m, B) for each wheel's label: beside its wheel, as far outward as it can be,
+    clear of every wheel, arrow, obstacle polygon and earlier label, nearer its own wheel than
+    any other, inside ``limits``; the least crowded spot when no spot is clear."""
+    boxes: list[Box] = []
+    outward_all = centres / np.maximum(np.hypot(centres[:, 0], centres[:, 1]), 1e-12)[:, None]
+    for i, (w, h) in enumerate(sizes):
+        c = centres[i]
+        outward = outward_all[i] if np.hypot(*c) > 1e-12 else np.array([0.0, 1.0])
+        best: tuple[float, Box] | None = None
+        for r in (0.2, 0.27, 0.34, 0.42, 0.5):
+            for ang in np.radians(np.arange(0, 360, 15)):
+                d = np.array([math.cos(ang), math.sin(ang)])
+                p = c + d * r * reach
+                box = (p[0] - w / 2, p[0] + w / 2, p[1] - h / 2, p[1] + h / 2)
+                # off the body where there is room: it reads better against white
+                on_body = body is not None and _box_meets(box, body, 0.0)
+                score = -float(np.dot(d, outward)) + 0.8 * r + 0.6 * on_body
+                if best is not None and best[0] < 10.0 and score >= best[0]:
+                    continue  # a clear spot is found and this one cannot beat it even if clear
+                crowd = _crowding(i, box, p, centres, wheels, arrows, obstacles, boxes, margin, limits,
+                                  stop=best is not None and best[0] < 10.0)
+                score += 10.0 * crowd
+                if best is None or score < best[0]:
+                    best = (score, box)
+        assert best is not None
+        boxes.append(best[1])
+    return boxes
+
+
+def _crowding(i: int, box: Box, p: np.ndarray, centres: np.ndarray, wheels: np.ndarray, arrows: list[Segment],
+              obstacles: list[np.ndarray], boxes: list[Box], margin: float, limits: Box, stop: bool) -> int:
+    """How many things label box ``box`` of wheel ``i`` (centred at ``p``) would hide or leave;
+    with ``stop``, 1 at the first (only whether it is clear matters then)."""
+    n = int(not (limits[0] <= box[0] and box[1] <= limits[1] and limits[2] <= box[2] and box[3] <= limits[3]))
+    n += int(np.argmin(np.hypot(*(centres - p).T)) != i)  # a label belongs to the wheel it is nearest
+    if n and stop:
+        return n
+    corners: np.ndarray | None = None
+    for other in boxes:
+        n += int(_boxes_overlap(box, other))
+    if n and stop:
+        return n
+    for poly in list(wheels) + obstacles:
+        n += int(_box_meets(box, poly, margin))
+        if n and stop:
+            return n
+    for a in arrows:
+        if _near(box, np.array(a), margin):
+            corners = _box_polygon(box) if corners is None else corners
+            n += int(polygon_distance(a, corners) < margin)
+            if n and stop:
+                return n
+    return n
+
+
+def figure_layout(robot: Robot, size: tuple[int, int] = (640, 640)) -> Any:
+    """The layout picture's matplotlib Figure (see :func:`write_layout_png`)."""
     from matplotlib.collections import LineCollection, PolyCollection
 
-    size = check_size(size, "--png-size")
-    check_extension(path, ".png", "path")
     k = font_scale(size, (640, 640))
     fs, lw = 9.0 * k, k
     fp = draw.footprint(robot)
@@ -649,43 +793,91 @@ def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[
     small = draw.wheel_pixels(fp, mpp)
     factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
     fpd = draw.enlarged(fp, factor)
+    polys = draw.wheel_polygons(fpd)
     ax.add_collection(PolyCollection([fp.body], facecolors=[C.mpl(C.BODY_FILL)], edgecolors=[C.mpl(C.BODY_EDGE)],
                                      linewidths=1.0 * lw))
-    ax.add_collection(PolyCollection(list(draw.wheel_polygons(fpd)),
+    ax.add_collection(PolyCollection(list(polys),
                                      facecolors=[C.mpl(C.WHEEL if d else C.WHEEL_FREE) for d in fp.driven],
                                      edgecolors=[C.mpl(C.PAPER)] * fp.n, linewidths=0.8 * lw, zorder=2))
     stripes = draw.wheel_stripes(fpd).reshape(-1, 2, 2)
     stripes = stripes[np.isfinite(stripes).all(axis=(1, 2))]
     if len(stripes):
         ax.add_collection(LineCollection(list(stripes), colors=[C.mpl(C.STRIPE)], linewidths=0.7 * lw, zorder=2.1))
+    em = em_px(fs) * mpp  # one font height, m
+    margin = 4.0 * mpp  # pixels between things that must not touch
+    box_limits = (limits[0] + margin, limits[1] - margin, limits[2] + margin, limits[3] - margin)
+    # body axes from the origin, each ending before the first wheel on its way, labelled at the tip
+    axis_labels: list[np.ndarray] = []
+    for vec, name in ((np.array([1.0, 0.0]), "x_B"), (np.array([0.0, 1.0]), "y_B")):
+        length = 0.28 * reach
+        for scale in np.linspace(1.0, 0.3, 8):
+            tip = vec * 0.28 * reach * scale
+            label = _axis_label_box(tip, vec, name, 0.85 * em)
+            if not any(polygon_distance((np.zeros(2), tip), pg) < margin or _box_meets(label, pg, margin)
+                       for pg in polys):
+                length = 0.28 * reach * scale
+                break
+        tip = vec * length
+        label = _axis_label_box(tip, vec, name, 0.85 * em)
+        axis_labels.append(_box_polygon(label))
+        ax.annotate("", xy=tuple(tip), xytext=(0, 0), arrowprops={"arrowstyle": "->", "color": C.mpl(C.MUTED),
+                                                                  "linewidth": 1.0 * lw}, zorder=3)
+        ax.text((label[0] + label[1]) / 2, (label[2] + label[3]) / 2, name, fontsize=fs * 0.85, color=C.mpl(C.MUTED),
+                ha="center", va="center", zorder=3)
     w = robot.arrays()
-    length = 0.42 * reach
-    # body axes from the origin, labelled at their tips (no heading mark on top of them)
-    for vec, name in (((0.28 * reach, 0.0), "x_B"), ((0.0, 0.28 * reach), "y_B")):
-        ax.annotate("", xy=vec, xytext=(0, 0), arrowprops={"arrowstyle": "->", "color": C.mpl(C.MUTED),
-                                                           "linewidth": 1.0 * lw}, zorder=3)
-        ax.text(vec[0] * 1.08 + (0.0 if vec[0] else 0.02 * reach), vec[1] * 1.08 + (0.0 if vec[1] else -0.05 * reach),
-                name, fontsize=fs * 0.85, color=C.mpl(C.MUTED), ha="left", va="center", zorder=3)
-    for i, name in enumerate(fp.names):
-        cx, cy = fp.centre[i]
-        avoid = []
-        axis = np.array([math.cos(fp.theta[i]), math.sin(fp.theta[i])])
-        avoid += [axis, -axis]  # the tyre runs along its axis
+    dirs: dict[int, np.ndarray] = {}
+    for i in range(fp.n):
         if fp.kind[i] != "castor" and fp.driven[i]:
             local = np.array([1.0, np.tan(w.phi[i]) if fp.kind[i] == "roller" else 0.0])
-            c, s = np.cos(fp.theta[i]), np.sin(fp.theta[i])
-            push = np.array([c * local[0] - s * local[1], s * local[0] + c * local[1]])
-            push = push / np.linalg.norm(push)
-            avoid.append(push)
-            ax.annotate("", xy=(cx + push[0] * length, cy + push[1] * length), xytext=(cx, cy),
-                        arrowprops={"arrowstyle": "-|>", "color": C.mpl(C.MOTION), "linewidth": 1.8 * lw}, zorder=5)
-        outward = np.array([cx, cy]) / (np.hypot(cx, cy) or 1.0)
-        spot = _label_spot(np.array([cx, cy]), outward, avoid, 0.3 * reach)
-        ax.text(spot[0], spot[1], f"{i} {name}\n({fp.kind[i]}{'' if fp.driven[i] else ', free'})",
-                fontsize=fs * 0.85, ha="center", va="center", color=C.mpl(C.INK), zorder=6,
-                bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.8})
+            c, sn = np.cos(fp.theta[i]), np.sin(fp.theta[i])
+            push = np.array([c * local[0] - sn * local[1], sn * local[0] + c * local[1]])
+            dirs[i] = push / np.linalg.norm(push)
+    arrows = place_arrows(fp.centre, dirs, polys, 0.42 * reach, margin, axis_labels, box_limits)
+    for seg in arrows.values():
+        ax.annotate("", xy=tuple(seg[1]), xytext=tuple(seg[0]),
+                    arrowprops={"arrowstyle": "-|>", "color": C.mpl(C.MOTION), "linewidth": 1.8 * lw,
+                                "shrinkA": 0, "shrinkB": 0}, zorder=5)
+    labels = [ax.text(0.0, 0.0, f"{i} {name}\n({fp.kind[i]}{'' if fp.driven[i] else ', free'})", fontsize=fs * 0.85,
+                      ha="center", va="center", color=C.mpl(C.INK), zorder=6,
+                      bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.8})
+              for i, name in enumerate(fp.names)]
+    renderer = fig.canvas.get_renderer()
+    pad = 2 * 0.15 * em_px(fs * 0.85)  # the white box's padding, both sides, pixels
+    sizes = [((t.get_window_extent(renderer).width + pad) * mpp, (t.get_window_extent(renderer).height + pad) * mpp)
+             for t in labels]  # measured as drawn, in metres
+    boxes = place_labels(fp.centre, sizes, polys, list(arrows.values()), axis_labels, reach, margin, box_limits,
+                         fp.body)
+    for t, b in zip(labels, boxes, strict=True):
+        t.set_position(((b[0] + b[1]) / 2, (b[2] + b[3]) / 2))
     note = f"; wheels drawn {factor:.3g}x larger" if factor > 1 else ""
     ax.set_title(f"{robot.name}: wheels in file order; blue arrows: push on the body for omega > 0{note}",
                  fontsize=fs)
+    return fig
+
+
+def _axis_label_box(tip: np.ndarray, vec: np.ndarray, name: str, em: float) -> Box:
+    """Where a body axis's name goes (m): past the x axis's tip, beside the y axis's."""
+    w, h = (0.6 * len(name) + 0.6) * em, 1.3 * em
+    if vec[0]:
+        x, y = tip[0] + 0.3 * em + w / 2, tip[1]
+    else:
+        x, y = tip[0] + 0.4 * em + w / 2, tip[1] - 0.2 * em
+    return (x - w / 2, x + w / 2, y - h / 2, y + h / 2)
+
+
+def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[int, int] = (640, 640)) -> None:
+    """Write the robot's layout seen from above (for ``wheelsim info ROBOT --png FILE``), atomically.
+
+    Body frame B drawn with x (forward) to the right and y (left) up. Each wheel
+    to scale at (dx, dy, theta) with its roller stripes, its number and name (file order =
+    matrix rows = --omega order), and a blue arrow for the direction its contact patch pushes
+    the body when it spins forward (positive omega): along x_c + tan(phi) y_c for rollers (the
+    direction of its row of M), along x_c for fixed and steered wheels. Castors push nothing.
+    Arrows and labels are placed so none crosses another wheel, arrow or label
+    (:func:`place_arrows`, :func:`place_labels`).
+    """
+    size = check_size(size, "--png-size")
+    check_extension(path, ".png", "path")
+    fig = figure_layout(robot, size)
     with atomic_file(os.fspath(path), "wb") as f:
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
