@@ -155,6 +155,41 @@ def test_a_long_run_is_decimated_to_a_bounded_page(tmp_path) -> None:
     assert size < 1_200_000
 
 
+def test_a_retraced_circle_is_drawn_once_on_the_page(tmp_path, request) -> None:
+    """40 laps of one circle: the page's path holds about one lap, with a null (the pen
+    lifted) where the laps go over it again, and the trail at each frame ends in a null while
+    the robot is on a retraced lap (no line drawn from the first lap's end to the robot)."""
+    import json
+
+    from tests.test_pictures import _distance_to_segments
+
+    traj, robot = closed_form(MECANUM, [1.0, 1.0, 1.0, 1.0], T=1.0, dt=1.0)
+    t = np.arange(40_001) * 0.0525
+    pose = np.stack([np.sin(0.3 * t) / 0.3, (1 - np.cos(0.3 * t)) / 0.3, 0.3 * t], axis=-1)  # 40 laps of 21 s
+    ones = np.ones((len(t), 1))
+    from wheelsim.simulation.trajectory import Trajectory
+
+    traj = Trajectory(robot.name, traj.wheels, t, pose, ones * [1.0, 0.0, 0.3], ones * traj.omega[0])
+    write_html(traj, robot, tmp_path / "laps.html")
+    text = (tmp_path / "laps.html").read_text()
+    start = text.index('<script id="wheelsim-data" type="application/json">') + len('<script id="wheelsim-data" type="application/json">')
+    data = json.loads(text[start: text.index("</script>", start)])
+    path = data["path"]
+    points = [p for p in path if p is not None]
+    assert len(points) < 200 and None in path  # one lap's chords, not 40 laps'
+    segments = np.array([[a, b] for a, b in zip(path[:-1], path[1:], strict=True) if a is not None and b is not None])
+    scale = 600.0 / (2 / 0.3 * 1.2)  # about the view's pixels per metre (the box is the circle and the robot)
+    assert _distance_to_segments(pose[::7, :2] * scale, segments * scale).max() < 1.0
+    late = [k for k, row in enumerate(data["frames"]["row"]) if t[row] > 21 * 2]
+    assert late and all(path[data["frames"]["trail"][k] - 1] is None or data["frames"]["trail"][k] == len(path)
+                        for k in late[::50])
+    browser = request.getfixturevalue("browser")  # the page draws its nulls as lifts of the pen
+    browser.get((tmp_path / "laps.html").as_uri())
+    for k in (0, late[0], late[-1]):
+        browser.execute_script(f"window.wheelsim.setFrame({k})")
+        assert browser.execute_script("return window.wheelsim.state().frame") == k
+
+
 def test_html_refuses_other_extensions_and_undrawable_runs(tmp_path) -> None:
     from wheelsim.errors import OptionError, OutputError
     from wheelsim.simulation.trajectory import Trajectory

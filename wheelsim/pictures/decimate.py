@@ -43,6 +43,8 @@ RETRACE_CHUNK = 1 << 16
 RETRACE_PART = 2048
 """Samples not yet covered that are tested at once: a stretch drawn in one part covers its
 retracing in the next (a part is 512 px of path: within one, laps are told apart by exact cells)."""
+RETRACE_BOUND = 2 * math.sqrt(2) * RETRACE_CELL + RETRACE_SPACING / 2
+"""What dropping retraced segments adds to a stretch's error, px (0.48): see :func:`path_pieces`."""
 GAP_FILL = 8
 """Runs of at most this many dropped segments between drawn ones are drawn anyway (no breaks
 every few pixels along a stretch drawn for the first time)."""

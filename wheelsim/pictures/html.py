@@ -8,7 +8,8 @@ drawing as a small script, no fonts or libraries fetched.
 
 Runs of any length: the slider steps through at most :data:`MAX_FRAMES` rows of the run
 (every row when it has fewer), each drawn exactly at that row's pose; the path is decimated
-to :data:`PATH_POINTS_PX` of the page's drawing (half a pixel of a 2000-pixel-wide view),
+as the PNG's (decimate.path_pieces: half a pixel of a :data:`PATH_VIEW_PX` view for each
+stretch, a lap retraced not drawn again, a null in the page's path where the pen lifts),
 and the panels to :data:`PANEL_COLUMNS` columns with every column's extremes kept, as the
 PNG is. A test drives it in headless Chromium (tests/test_html.py).
 
@@ -81,13 +82,17 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
     ext_rows = draw.extent_rows(traj.pose)
     box = plot.include_path(draw.extent(fp, traj.pose[ext_rows], angles_at(ext_rows)), reference)
     span = max(box[1] - box[0], box[3] - box[2], 4 * fp.size / 3)
-    px = traj.pose[:, :2] * (PATH_VIEW_PX / span)
+    # as the PNG and GIF: a lap retraced is not drawn again (breaks), so the page is bounded by its view
     tol = plot.PATH_TOL_PX
-    path_idx = decimate.path_rows(px, tol)
-    while len(path_idx) > MAX_PATH_POINTS:
+    path_idx, breaks = decimate.path_pieces(traj.pose[:, :2], PATH_VIEW_PX / span, tol, box)
+    while len(path_idx) > MAX_PATH_POINTS:  # a path that still covers much of the view: coarser
         tol *= 2.0
-        path_idx = path_idx[decimate.path_rows(px[path_idx], tol)]  # errors add up: at most 2 tol in all
-    del px
+        path_idx, breaks = decimate.path_pieces(traj.pose[:, :2], PATH_VIEW_PX / span, tol, box)
+    # the points with a null after each one whose segment is not drawn (the page lifts the pen there)
+    gaps = np.r_[0, np.cumsum(breaks), int(breaks.sum())]  # breaks after the points before index j
+    path_points: list[object] = list(_round(traj.pose[path_idx, :2], 7))
+    for i in np.flatnonzero(breaks)[::-1]:
+        path_points.insert(int(i) + 1, None)
     t = traj.t
     drawstyle = "line" if traj.interp == "linear" else "step"
     col = {name: j for j, name in enumerate(traj.wheels)}
@@ -144,10 +149,11 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
             "angle": _round(a), "sign": draw.wheel_signs(fp, traj.wheels, traj.omega[rows]).astype(int).tolist(),
             "skid": draw.skidding(robot, traj, rows).astype(int).tolist(),
             # how many path points lie at or before each frame's row: the trail so far
-            "trail": np.searchsorted(path_idx, rows, side="right").tolist(),
+            # (entries of "path", its nulls included; past the null when the robot is on a retraced stretch)
+            "trail": (lambda j: (j + gaps[j]).tolist())(np.searchsorted(path_idx, rows, side="right")),
         },
-        "path": _round(traj.pose[path_idx, :2], 7),
-        "path_tol_px": 0.0 if tol == plot.PATH_TOL_PX else 2 * tol * 560.0 / PATH_VIEW_PX,
+        "path": path_points,
+        "path_tol_px": 0.0 if tol == plot.PATH_TOL_PX else (tol + decimate.RETRACE_BOUND) * 560.0 / PATH_VIEW_PX,
         "panels": panels,
         "colours": {k: C.css(v) for k, v in {
             "motion": C.MOTION, "slip": C.SLIP, "body": C.BODY_FILL, "edge": C.BODY_EDGE, "wheel": C.WHEEL,
@@ -293,7 +299,13 @@ wheel slips. The clock shows simulated time; the speed plays it faster or slower
     g.save(); g.strokeStyle = colour; g.lineWidth = width; g.setLineDash(dash || []);
     g.globalAlpha = alpha === undefined ? 1 : alpha;
     g.beginPath();
-    for (let i = 0; i < n; i++) { const [px, py] = toPixel(pts[i][0], pts[i][1]); if (i) g.lineTo(px, py); else g.moveTo(px, py); }
+    let pen = false;  // a null lifts the pen: the path goes over ground it has drawn already
+    for (let i = 0; i < n; i++) {
+      if (pts[i] === null) { pen = false; continue; }
+      const [px, py] = toPixel(pts[i][0], pts[i][1]);
+      if (pen) g.lineTo(px, py); else g.moveTo(px, py);
+      pen = true;
+    }
     g.stroke(); g.restore();
   }
   // body-frame point -> world, at pose (x, y, psi)
