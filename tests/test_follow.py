@@ -192,7 +192,9 @@ def test_cli_follow_refusals_are_one_line(tmp_path: FsPath) -> None:
     assert_clean_refusal(result, 1, "missing.csv", "not found")
 
 
-def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPath) -> None:
+def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.test_bad_inputs import run_main
+
     path = tmp_path / "square.yaml"
     path.write_bytes((ROOT / "paths" / "square.yaml").read_bytes())
     before = path.read_bytes()
@@ -201,8 +203,11 @@ def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPat
     # before anything is simulated or written, the inputs byte for byte as they were
     for flag, target, what in (("--csv", path, "path"), ("--png", path, "path"), ("--html", path, "path"),
                                ("--html", FsPath(robot), "robot file")):
-        result = wheelsim("follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif", flag, str(target))
-        assert_clean_refusal(result, 1, str(target), f"would overwrite the {what}")
+        code, out, err = run_main(["follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif",
+                                   flag, str(target)], capsys)
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        assert code == 1 and out == "" and len(lines) == 1 and lines[0].startswith("wheelsim: error: "), err
+        assert str(target) in lines[0] and f"would overwrite the {what}" in lines[0]
         assert path.read_bytes() == before
         assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())  # not even the CSV
     # an output that is a symlink is replaced by a regular file; the link's target is left alone
@@ -211,9 +216,9 @@ def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPat
     keep.write_text("mine")
     link = tmp_path / "o" / "run.csv"
     link.symlink_to(keep)
-    result = wheelsim("follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif", "--no-png",
-                      "--csv", str(link), "--dt", "0.05")
-    assert result.returncode == 0, result.stderr
+    code, out, err = run_main(["follow", robot, "--path", str(path), "--out", str(tmp_path / "o"), "--no-gif",
+                               "--no-png", "--csv", str(link), "--dt", "0.05"], capsys)
+    assert code == 0, err
     assert not link.is_symlink() and link.read_text().startswith("t,x,y,psi") and keep.read_text() == "mine"
-    written = [ln for ln in result.stdout.splitlines() if ln.startswith("wrote:")]
+    written = [ln for ln in out.splitlines() if ln.startswith("wrote:")]
     assert len(written) == 1 and written[0].startswith(f"wrote: {link} ")  # one line per file, saying it replaced one
