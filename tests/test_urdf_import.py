@@ -114,7 +114,7 @@ def test_bad_urdfs_and_options_are_refused_in_one_line(tmp_path: Path, capsys: p
     _refused(capsys, ["import", burger, "--type", "roller"], "--phi")
     _refused(capsys, ["import", burger, "--type", "roller", "--phi", "45", "--wheels", "nope"], "no wheel named 'nope'")
     _refused(capsys, ["import", burger, "--phi", "45"], "--type roller")
-    _refused(capsys, ["import", str(tmp_path / "missing.urdf")], "missing.urdf", "cannot read")
+    _refused(capsys, ["import", str(tmp_path / "missing.urdf")], "missing.urdf", "URDF not found")
     cases = {
         "not_xml.urdf": ("this is not xml", "not a URDF"),
         "entity.urdf": ('<!DOCTYPE r [<!ENTITY x SYSTEM "file:///etc/passwd">]><robot name="r"/>', "entities"),

@@ -179,4 +179,11 @@
 - {id: schedule-empty-says-schedule, args: [run, "{robots}/mecanum.yaml", --schedule, "{bad}/schedules/empty.yaml", --out, "{out}"], code: 1, expect: ["empty.yaml", "a schedule is a list of segments"]}
 - {id: robot-is-a-fifo, args: [info, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
 - {id: schedule-is-a-fifo, args: [run, "{robots}/mecanum.yaml", --schedule, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file"], make: fifo}
+# every other file wheelsim reads goes through the same reader (model/textfile.py): a FIFO there hung too
+- {id: plot-csv-is-a-fifo, args: [plot, "{tmp}/fifo", -r, "{robots}/mecanum.yaml", --png, "{out}/p.png"], code: 1, expect: ["fifo", "not a regular file", "trajectory CSV"], make: fifo, subprocess: true}
+- {id: animate-csv-is-a-fifo, args: [animate, "{tmp}/fifo", -r, "{robots}/mecanum.yaml", --gif, "{out}/a.gif"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
+- {id: follow-path-csv-is-a-fifo, args: [follow, "{robots}/differential.yaml", --path, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file", "path file"], make: fifo, subprocess: true}
+- {id: odometry-log-is-a-fifo, args: [odometry, "{robots}/differential.yaml", --log, "{tmp}/fifo", --out, "{out}"], code: 1, expect: ["fifo", "not a regular file", "encoder log"], make: fifo, subprocess: true}
+- {id: calibrate-log-is-a-fifo, args: [calibrate, "{robots}/differential.yaml", --log, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
+- {id: import-urdf-is-a-fifo, args: [import, "{tmp}/fifo", --out, "{out}/r.yaml"], code: 1, expect: ["fifo", "not a regular file", "URDF"], make: fifo, subprocess: true}
 - {id: omega-overflows-heading, args: [run, "{bad}/valid/no_limits_mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"]}

@@ -8,6 +8,7 @@ import typer
 
 from ..errors import OptionError, WheelsimError
 from ..model.robotfile import load_robot
+from ..model.textfile import read_text
 from ..output.outputset import OutputSet
 from ..output.table import write_text
 from . import app
@@ -106,17 +107,7 @@ def import_command(
         raise OptionError("--wheels names the wheels --type roller applies to", source="--wheels",
                           hint="add --type roller --phi DEG")
     outs = None if out is None else OutputSet({"YAML": out}, {"URDF": urdf})
-    try:
-        with open(urdf, "rb") as f:
-            data = f.read(MAX_URDF_BYTES + 1)
-    except OSError as exc:
-        raise OptionError(f"cannot read: {exc.strerror}", source=urdf) from None
-    if len(data) > MAX_URDF_BYTES:
-        raise OptionError(f"larger than {MAX_URDF_BYTES // (1024 * 1024)} MiB", source=urdf)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        raise OptionError("is not UTF-8 text", source=urdf) from None
+    text = read_text(urdf, OptionError, "URDF", MAX_URDF_BYTES)
     result = read_urdf(text, urdf, base, roller, roller_all)
     document = robot_yaml(result, urdf)
     parse_robot(document, out or "<imported robot>")  # what is written must be a valid robot file

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import PathFileError
+from ..model import textfile
 from ..model.yamlfile import line_of, parse_yaml, read_text
 
 MAX_POINTS = 1_000_000
@@ -133,28 +134,8 @@ MAX_CSV_BYTES = 256 << 20
 """Largest path CSV read (a run's CSV of a million rows is ~200 MB)."""
 
 
-def _read_csv_text(source: str) -> str:
-    if not source:
-        raise PathFileError("no path file given: the path is empty", source="''")
-    try:
-        with open(source, "rb") as f:
-            raw = f.read(MAX_CSV_BYTES + 1)
-    except FileNotFoundError:
-        raise PathFileError("path file not found", source=source, hint="check the path") from None
-    except IsADirectoryError:
-        raise PathFileError("is a directory, not a path file", source=source) from None
-    except OSError as exc:
-        raise PathFileError(f"cannot read: {exc.strerror}", source=source) from None
-    if len(raw) > MAX_CSV_BYTES:
-        raise PathFileError(f"file is larger than {MAX_CSV_BYTES >> 20} MiB", source=source)
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise PathFileError(f"not UTF-8 text (byte {exc.start})", source=source) from None
-
-
 def _csv_path(source: str) -> Path:
-    text = _read_csv_text(source)
+    text = textfile.read_text(source, PathFileError, "path file", MAX_CSV_BYTES)
     lines = text.splitlines()
     if not lines:
         raise PathFileError("file is empty", source=source, hint="a header x,y[,psi] and one row per point")

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import os
 import re
-import stat
 from typing import Any
 
 import yaml
 
 from ..errors import RobotFileError, ScheduleError, WheelsimError
+from . import textfile
 
 MAX_BYTES = 1 << 20
 """Largest file read (1 MiB); robot and schedule files are a few kilobytes."""
@@ -63,36 +63,10 @@ _SCALAR_TAGS = {_CORE + t for t in ("str", "int", "float", "bool", "null")}
 
 
 def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: str) -> str:
-    """Read a small UTF-8 text file, refusing what is missing, a directory, huge or binary.
-
-    ``what`` names the file's role in messages ("robot file", "schedule").
-    """
-    source = os.fspath(path)
-    if not source:
-        raise error(f"no {what} given: the path is empty", source="''")
-    try:
-        st = os.stat(source)
-    except FileNotFoundError:
-        raise error(f"{what} not found", source=source, hint="check the path") from None
-    except OSError as exc:
-        raise error(f"cannot read: {exc.strerror}", source=source) from None
-    if stat.S_ISDIR(st.st_mode):
-        raise error(f"is a directory, not a {what}", source=source)
-    if not stat.S_ISREG(st.st_mode):  # a FIFO would block the read forever, a device never end
-        raise error(f"is not a regular file (a pipe, device or socket), not a {what}", source=source)
-    try:
-        with open(source, "rb") as f:
-            raw = f.read(MAX_BYTES + 1)
-    except OSError as exc:
-        raise error(f"cannot read: {exc.strerror}", source=source) from None
-    if len(raw) > MAX_BYTES:
-        raise error(f"file is larger than {MAX_BYTES // 1024} KiB; a {what} is a few KiB", source=source)
-    if b"\0" in raw:
-        raise error(f"binary data, not a {what} (YAML text)", source=source)
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise error(f"not UTF-8 text (byte {exc.start})", source=source) from None
+    """Read a small UTF-8 text file (at most MAX_BYTES), refusing what is missing, a
+    directory, not a regular file, huge or binary. ``what`` names the file's role in messages
+    ("robot file", "schedule")."""
+    return textfile.read_text(path, error, what, MAX_BYTES, note=f"a {what} is a few KiB")
 
 
 EMPTY_HINTS: dict[type[WheelsimError], str] = {

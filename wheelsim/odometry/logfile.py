@@ -26,6 +26,7 @@ import numpy as np
 from ..errors import LogFileError
 from ..model.robot import Robot
 from ..model.robotfile import did_you_mean
+from ..model.textfile import read_text
 
 KINDS = ("angle", "ticks", "omega")
 MAX_LOG_BYTES = 1 << 30
@@ -161,18 +162,7 @@ def _unwrap(ticks: np.ndarray, bits: int | None, source: str, columns: list[str]
 
 def _read_table(source: str) -> tuple[list[str], np.ndarray]:
     """Header names and (rows, columns) floats of a numeric CSV, refusing what is malformed."""
-    if not os.path.exists(source):
-        raise LogFileError("encoder log not found", source=source, hint="check the path")
-    if os.path.isdir(source):
-        raise LogFileError("is a directory, not an encoder log", source=source)
-    if os.path.getsize(source) > MAX_LOG_BYTES:
-        raise LogFileError(f"larger than {MAX_LOG_BYTES >> 30} GiB", source=source)
-    try:
-        with open(source, encoding="utf-8-sig") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise LogFileError(f"cannot read as text: {exc}", source=source) from None
-    lines = text.splitlines()
+    lines = read_text(source, LogFileError, "encoder log", MAX_LOG_BYTES).splitlines()
     if not lines or not lines[0].strip():
         raise LogFileError("empty: no header line", source=source, line=1, hint="header: t,angle_<wheel>,...")
     header = [h.strip() for h in lines[0].split(",")]

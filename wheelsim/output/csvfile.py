@@ -14,8 +14,12 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from ..errors import OptionError, OutputError, TrajectoryFileError
+from ..model.textfile import read_text
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
+
+MAX_CSV_BYTES = 4 << 30
+"""Largest trajectory CSV read (4 GiB, about 15 million rows of a 4-wheel run); read whole."""
 
 CSV_BLOCK = 1 << 10
 """Rows formatted at a time: the text of a block stays in the CPU cache (measured fastest
@@ -163,14 +167,7 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
     the file and line for anything malformed.
     """
     source = os.fspath(path)
-    try:
-        with open(source, encoding="utf-8") as f:
-            header_text = f.readline()
-            body = f.read()
-    except FileNotFoundError:
-        raise TrajectoryFileError("trajectory CSV not found", source=source) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TrajectoryFileError(f"cannot read: {exc}", source=source) from None
+    header_text, _, body = read_text(source, TrajectoryFileError, "trajectory CSV", MAX_CSV_BYTES).partition("\n")
     header = header_text.strip().split(",")
     groups = _parse_header(header, source)
     lines = body.splitlines()

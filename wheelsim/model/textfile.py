@@ -1,0 +1,59 @@
+"""Reading an input file: one way for every file wheelsim reads (robots, schedules, paths,
+logs, trajectory CSVs, URDFs).
+
+Refused with the caller's error class, naming the file: an empty path, a missing file, a
+directory, anything that is not a regular file (a FIFO would block the read forever, a
+device might never end), a file over the size its kind can have, binary data, and text that
+is not UTF-8. A byte-order mark is dropped.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+
+from ..errors import WheelsimError
+
+
+def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: str, limit: int,
+              note: str = "") -> str:
+    """The UTF-8 text of an input file of at most ``limit`` bytes.
+
+    ``what`` names the file's role in messages ("robot file", "encoder log"); ``note`` is
+    added to the too-large message ("a robot file is a few KiB").
+    """
+    source = os.fspath(path)
+    if not source:
+        raise error(f"no {what} given: the path is empty", source="''")
+    try:
+        st = os.stat(source)
+    except FileNotFoundError:
+        raise error(f"{what} not found", source=source, hint="check the path") from None
+    except OSError as exc:
+        raise error(f"cannot read: {exc.strerror}", source=source) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise error(f"is a directory, not a {what}", source=source)
+    if not stat.S_ISREG(st.st_mode):
+        raise error(f"is not a regular file (a pipe, device or socket), not a {what}", source=source)
+    if st.st_size > limit:  # refused before reading: a log can be large, and this one is larger
+        raise error(f"file is larger than {_size(limit)}" + (f"; {note}" if note else ""), source=source)
+    try:
+        with open(source, "rb") as f:
+            raw = f.read(limit + 1)
+    except OSError as exc:
+        raise error(f"cannot read: {exc.strerror}", source=source) from None
+    if len(raw) > limit:  # grew while being read
+        raise error(f"file is larger than {_size(limit)}" + (f"; {note}" if note else ""), source=source)
+    if b"\0" in raw:
+        raise error(f"binary data, not a {what} (text)", source=source)
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise error(f"not UTF-8 text (byte {exc.start})", source=source) from None
+
+
+def _size(limit: int) -> str:
+    for unit, shift in (("GiB", 30), ("MiB", 20), ("KiB", 10)):
+        if limit >= 1 << shift:
+            return f"{limit / (1 << shift):g} {unit}"
+    return f"{limit} bytes"
