@@ -80,6 +80,19 @@ def test_fighting_wheels_report_slip(mecanum):
     assert traj.max_slip == pytest.approx(0.25)
 
 
+
+def test_max_slip_is_the_largest_magnitude_of_either_sign():
+    from wheelsim import Trajectory
+
+    t = np.array([0.0, 1.0])
+    base = dict(robot="r", wheels=("a", "b"), t=t, pose=np.zeros((2, 3)), twist=np.zeros((2, 3)),
+                omega=np.zeros((2, 2)))
+    assert Trajectory(**base, slip=np.array([[0.1, -0.7], [0.3, 0.2]])).max_slip == 0.7
+    assert Trajectory(**base, slip=np.array([[0.1, 0.2], [0.3, -0.2]]), side_wheels=("a",),
+                      side_slip=np.array([[-0.9], [0.0]])).max_slip == 0.9
+    assert Trajectory(**base).max_slip == 0.0
+
+
 def test_skid_steer_turning_skids_sideways(skid):
     traj = simulate(skid, omega=[-1.0, -1.0, 1.0, 1.0], duration=1.0)
     assert traj.side_slip is not None and traj.side_wheels == ("fl", "rl", "rr", "fr")

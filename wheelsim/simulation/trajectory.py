@@ -115,8 +115,8 @@ class Trajectory:
         """Largest |rolling slip| or |side slip| of any wheel at any step, rad/s (0 if none)."""
         worst = 0.0
         for a in (self.slip, self.side_slip):
-            if a is not None and a.size:
-                worst = max(worst, float(np.max(np.abs(a))))
+            if a is not None and a.size:  # extremes, not max(|a|): no (N+1, n) temporary
+                worst = max(worst, float(np.max(a)), -float(np.min(a)))
         return worst
 
     def columns(self) -> list[str]:
