@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ROOT / "robots"
@@ -29,3 +33,20 @@ def assert_clean_refusal(result: subprocess.CompletedProcess[str], code: int = 1
         assert lines[0].startswith("wheelsim: error: "), lines[0]
         for needle in needles:
             assert needle in lines[0], (needle, lines[0])
+
+
+def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    """``wheelsim ARGS`` in-process, no interpreter start-up: (exit code, stdout, stderr).
+    Exceptions other than SystemExit propagate (a traceback fails the test that sees it)."""
+    from wheelsim.cli import main
+
+    before = signal.getsignal(signal.SIGTERM)
+    code: Any = 0
+    try:
+        main(args)
+    except SystemExit as exc:
+        code = exc.code
+    finally:
+        signal.signal(signal.SIGTERM, before)  # main() installs its own SIGTERM handler
+    out, err = capsys.readouterr()
+    return int(code or 0), out, err

@@ -15,14 +15,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import signal
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
 
-from tests.cli_helpers import ROBOTS, wheelsim
+from tests.cli_helpers import ROBOTS, run_main, wheelsim
 
 BAD = Path(__file__).resolve().parent / "bad"
 CASES: list[dict[str, Any]] = yaml.safe_load((BAD / "cases.yaml").read_text())
@@ -36,24 +35,6 @@ def _param(case: dict[str, Any]) -> Any:
         marks.append(pytest.mark.xfail(reason=case["xfail"], strict=True))
         marks.append(pytest.mark.filterwarnings("ignore::RuntimeWarning"))
     return pytest.param(case, id=case["id"], marks=marks)
-
-
-def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    """``wheelsim ARGS`` in-process: (exit code, stdout, stderr). Other exceptions propagate."""
-    from wheelsim.cli import main
-
-    before = signal.getsignal(signal.SIGTERM)
-    code: Any = 0
-    try:
-        main(args)
-    except SystemExit as exc:
-        code = exc.code
-    finally:
-        signal.signal(signal.SIGTERM, before)  # main() installs its own SIGTERM handler
-    out, err = capsys.readouterr()
-    if code is None:
-        code = 0
-    return int(code), out, err
 
 
 def _expand(args: list[str], tmp: Path) -> list[str]:

@@ -7,33 +7,16 @@ stderr naming the file, the field and the line, no traceback, nothing on stdout,
 from __future__ import annotations
 
 import math
-import signal
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 
-from tests.cli_helpers import ROBOTS
+from tests.cli_helpers import ROBOTS, run_main
 from wheelsim.errors import ErrorFileError, LogFileError
 from wheelsim.model.robotfile import load_robot
 from wheelsim.odometry.errorfile import load_errors, parse_errors
 from wheelsim.odometry.logfile import read_log
-
-
-def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    from wheelsim.cli import main
-
-    before = signal.getsignal(signal.SIGTERM)
-    code: Any = 0
-    try:
-        main(args)
-    except SystemExit as exc:
-        code = exc.code
-    finally:
-        signal.signal(signal.SIGTERM, before)
-    out, err = capsys.readouterr()
-    return int(code or 0), out, err
 
 
 def assert_refused(code: int, out: str, err: str, *needles: str) -> None:

@@ -7,37 +7,21 @@ youBot-sized mecanum base).
 
 from __future__ import annotations
 
-import signal
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 import yaml
 
 import wheelsim
+from tests.cli_helpers import run_main
 from wheelsim.bridges.ros2 import export_ros2
 from wheelsim.bridges.urdf import read_urdf, robot_yaml
 
 URDF = Path(__file__).parent / "urdf"
 ROBOTS = Path(__file__).parent.parent / "robots"
 MECANUM = ["--type", "roller", "--phi", "-45,45,45,-45", "--wheels", "front_left,front_right,rear_left,rear_right"]
-
-
-def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    from wheelsim.cli import main
-
-    before = signal.getsignal(signal.SIGTERM)
-    code: Any = 0
-    try:
-        main(args)
-    except SystemExit as exc:
-        code = exc.code
-    finally:
-        signal.signal(signal.SIGTERM, before)
-    out, err = capsys.readouterr()
-    return int(code or 0), out, err
 
 
 def imported(tmp_path: Path, capsys: pytest.CaptureFixture[str], urdf: str, *extra: str) -> tuple[wheelsim.Robot, str]:
