@@ -992,3 +992,21 @@ def test_layout_arrows_and_labels_hide_no_wheel_label_or_other_arrow(name: str) 
             assert not MPath(seg).intersects_bbox(box, filled=True), (name, k)
         for other in labels[k + 1:]:
             assert not box.overlaps(other), (name, k)
+
+
+def test_narrow_tyres_stay_dark_enough_to_see_in_a_gif(tmp_path) -> None:
+    """mecanum_x's tyres are about 4 pixels wide in a 480 x 480 GIF: drawn without a paper edge
+    or stripes and with a slim spin arrow, they show most of their area in the tyre colour
+    (with both, less than half of it was left)."""
+    from wheelsim.pictures import colours as C
+    from wheelsim.simulation.simulator import simulate
+
+    robot = parse_robot(open("robots/mecanum_x.yaml").read())
+    traj = simulate(robot, twist=[0.0, 0.3, 0.0], duration=2.0, dt=0.1)
+    write_gif(traj, robot, tmp_path / "x.gif", max_frames=2)
+    (_, last), _ = frames_of((tmp_path / "x.gif").read_bytes())
+    count = lambda c: int(np.all(last == c, axis=-1).sum())  # noqa: E731
+    drawn = count(C.BODY_FILL) + count(C.WHEEL) + count(C.HEADING)  # the body's area, all it covers
+    w = robot.arrays()
+    share = float(np.sum(2 * w.a * 0.4 * w.a)) / (robot.body.length * robot.body.width)  # tyres (2a x 0.4a) / body
+    assert count(C.WHEEL) >= 0.8 * share * drawn, (count(C.WHEEL), share * drawn)

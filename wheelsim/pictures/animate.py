@@ -53,6 +53,8 @@ MAX_DELAY_CS = 65535
 REAL_TIME_MAX = 60.0
 """Runs up to this long (s) play in real time by default; longer ones faster (auto_speed)."""
 
+NARROW_TYRE_PX = 8.0
+"""Tyres narrower than this in a GIF get no roller stripes and a slimmer spin arrow."""
 RESERVED = 16
 """Palette entries at the top (256 - RESERVED ...) kept for the moving things' colours."""
 _DYNAMIC = {
@@ -379,16 +381,21 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     heading = pix(draw.to_world(fp.heading, poses))                                # (F, 3, 2)
     wheels = pix(draw.to_world(draw.wheel_polygons(fpd, a), poses, per_pose=True))                 # (F, n, 4, 2)
     stripes = pix(draw.to_world(draw.wheel_stripes(fpd, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
-    arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a), poses, per_pose=True))             # (F, n, 3, 2)
+    # tyres a few pixels wide: a slim spin arrow and no stripes, or nothing dark is left to see
+    narrow = bool(fp.n) and float(np.min(2 * fpd.half[:, 1])) / mpp < NARROW_TYRE_PX
+    arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a, spread=0.35 if narrow else 0.7), poses,
+                               per_pose=True))                                                       # (F, n, 3, 2)
     # The trail: the path decimated to a pixel (once, by the background), plus each frame's own pose.
     # A retraced lap is not drawn again (trail_breaks): it goes over trail drawn already.
     trail = pix(traj.pose[trail_rows, :2])
     piece_end = np.r_[np.flatnonzero(trail_breaks), len(trail_rows) - 1]  # last trail index of each piece
-    has_stripe = np.isfinite(stripes[..., 0, 0])
+    has_stripe = np.isfinite(stripes[..., 0, 0]) & (not narrow)
     has_arrow = np.isfinite(arrows[..., 0, 0])
     tyre = [INDEX["wheel"] if d else INDEX["free"] for d in fp.driven]
     # tyres that touch (the seed's mecanum) stay apart by a thin paper-white edge
-    outline = np.where(draw.skidding(robot, traj, rows), INDEX["skid"], INDEX["paper"])
+    # (a narrow tyre keeps its own colour to the edge: a paper edge would leave no dark tyre)
+    edge = np.array([t if narrow else INDEX["paper"] for t in tyre], np.int64)
+    outline = np.where(draw.skidding(robot, traj, rows), INDEX["skid"], edge[None, :])
     skid_width = max(2, round(3 * scale))
     trail_width = max(1, round(2 * scale))
 

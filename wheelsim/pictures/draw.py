@@ -168,13 +168,14 @@ def wheel_stripes(fp: Footprint, theta: np.ndarray | None = None) -> np.ndarray:
     return np.einsum("...nij,nksj->...nksi", R, fp.stripes) + centre[..., :, None, None, :]
 
 
-def spin_arrows(fp: Footprint, sign: np.ndarray, theta: np.ndarray | None = None) -> np.ndarray:
+def spin_arrows(fp: Footprint, sign: np.ndarray, theta: np.ndarray | None = None, spread: float = 0.7) -> np.ndarray:
     """Triangles (..., n, 3, 2) in B inside each tyre, pointing along +x_c or -x_c by the sign of its speed.
 
     ``sign`` is (n,) or (F, n) in {-1, 0, +1}; a wheel at rest (0) gets NaN (nothing to draw).
     The arrow shows which way the wheel's contact patch drives (a positive omega drives the
     wheel's x_c forward, DESIGN.md sec. 2). It lies inside the tyre's rectangle, so arrows of
-    wheels that touch never overlap.
+    wheels that touch never overlap; its base spans ``spread`` of the tyre's width (a slimmer
+    arrow leaves a narrow tyre dark enough to see).
     """
     sign = np.asarray(sign, float)
     ang = wheel_angles(fp, theta)
@@ -182,8 +183,8 @@ def spin_arrows(fp: Footprint, sign: np.ndarray, theta: np.ndarray | None = None
     tip_x = 0.8 * ha
     base_x = -0.45 * ha
     local = np.stack([np.stack([tip_x, np.zeros_like(ha)], -1),
-                      np.stack([base_x, 0.7 * hw], -1),
-                      np.stack([base_x, -0.7 * hw], -1)], axis=-2)  # (n, 3, 2)
+                      np.stack([base_x, spread * hw], -1),
+                      np.stack([base_x, -spread * hw], -1)], axis=-2)  # (n, 3, 2)
     s = np.where(sign == 0, np.nan, np.sign(sign))
     local = local * s[..., None, None]  # flips x and y together: a point reflection, still a triangle
     local = local - np.stack([fp.offset, np.zeros_like(fp.offset)], axis=-1)[:, None, :]
