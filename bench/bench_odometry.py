@@ -4,7 +4,8 @@
 
 The seed's differential drive, wheel speeds (1, 1.2) rad/s at dt = 0.01 s, with noise on
 every step: slip (k = 1e-4 m), encoders of 4096 ticks with 0.5 tick noise, and spreads of
-the radii and wheel positions. It times, best of ``--repeat``, in this one process:
+the radii and wheel positions. It times, best of ``--repeat`` rounds (each round runs all three, so ratios compare runs made
+under the same load), in this one process:
 
 - ``drift``: the whole study (perturbed robots, slip and encoder draws, truth and odometry
   integrated, moments accumulated) for ``--runs`` x ``--steps``, single-threaded;
@@ -12,8 +13,8 @@ the radii and wheel positions. It times, best of ``--repeat``, in this one proce
   integration of the same runs, in calls of as many rows as the study's, its fastest), the
   floor a study cannot go below: a study integrates twice (truth and odometry) and draws
   slip and encoder noise on top;
-- ``simulate(batch)``: ``wheelsim.simulate`` of a RobotBatch of the same size, when the core's
-  batched simulate exists (block by block, 1000 robots at a time);
+- ``simulate(batch)``: ``wheelsim.simulate`` of a RobotBatch of the same size (block by block,
+  1000 robots at a time), which also computes every member's twists, wheel speeds and slip;
 - ``--workers 2``: ``--dask-runs`` runs on a 2-process LocalCluster (cluster start included)
   against the same runs in this process, best of ``--dask-repeat`` (needs dask.distributed,
   the ``wheelsim[dask]`` extra; without it the bench says so and skips this part).
@@ -40,6 +41,7 @@ import numpy as np  # noqa: E402
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
 
+from wheelsim.model.batch import RobotBatch  # noqa: E402
 from wheelsim.model.robotfile import load_robot  # noqa: E402
 from wheelsim.odometry.batchmotion import forward_maps  # noqa: E402
 from wheelsim.odometry.distribute import INSTALL_HINT, run_study  # noqa: E402
@@ -47,6 +49,7 @@ from wheelsim.odometry.drift import Study, blocks_of, sub_batch  # noqa: E402
 from wheelsim.odometry.errorfile import parse_errors  # noqa: E402
 from wheelsim.odometry.perturb import draw_block  # noqa: E402
 from wheelsim.simulation.integrate import integrate  # noqa: E402
+from wheelsim.simulation.simulator import simulate  # noqa: E402
 
 ERRORS = """seed: 1
 wheels:
@@ -65,13 +68,15 @@ def load() -> str:
         return "-"
 
 
-def best(fn: Callable[[], object], repeat: int) -> float:
-    times = []
+def best_of(fns: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
+    """The best wall time of each function over ``repeat`` rounds, each round running them all."""
+    times: dict[str, list[float]] = {name: [] for name in fns}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t0)
+    return {name: min(values) for name, values in times.items()}
 
 
 def main() -> None:
@@ -101,28 +106,22 @@ def main() -> None:
             for r0 in range(0, size, rows):
                 integrate(np.matmul(dphi, W[r0:r0 + rows]), 1.0, study.initial)
 
-    t_drift = best(lambda: run_study(study, args.runs), args.repeat)
-    t_batch = best(batch_alone, args.repeat)
+    def core_batch() -> None:
+        for b, size in blocks_of(args.runs):
+            params = draw_block(robot, tol, 1, b, size)
+            batch = RobotBatch.of(robot, size=size, a=params[:, 0], theta=params[:, 1], dx=params[:, 2],
+                                  dy=params[:, 3], phi=params[:, 4])
+            simulate(batch, omega=dphi / dt, dt=dt)
+
+    # interleaved, so that a ratio compares runs made under the same load
+    t = best_of({"drift": lambda: run_study(study, args.runs), "batch": batch_alone, "core": core_batch},
+                args.repeat)
     steps = args.runs * args.steps
-    print(f"  drift                {t_drift:7.2f} s   {steps / t_drift / 1e6:6.2f} M run-steps/s")
-    print(f"  batch simulation     {t_batch:7.2f} s   {steps / t_batch / 1e6:6.2f} M run-steps/s   "
-          f"drift / batch = {t_drift / t_batch:.2f}")
-    try:
-        from wheelsim.model.batch import RobotBatch
-        from wheelsim.simulation.simulator import simulate
-
-        def core_batch() -> None:
-            for b, size in blocks_of(args.runs):
-                params = draw_block(robot, tol, 1, b, size)
-                batch = RobotBatch.of(robot, size=size, a=params[:, 0], theta=params[:, 1], dx=params[:, 2],
-                                      dy=params[:, 3], phi=params[:, 4])
-                simulate(batch, omega=dphi / dt, dt=dt)  # type: ignore[arg-type]
-
-        t_core = best(core_batch, args.repeat)
-        print(f"  simulate(batch)      {t_core:7.2f} s   {steps / t_core / 1e6:6.2f} M run-steps/s   "
-              f"drift / simulate(batch) = {t_drift / t_core:.2f}")
-    except Exception as exc:  # the core's batched simulate may not exist yet: say so, measure the rest
-        print(f"  simulate(batch)      not measured ({type(exc).__name__}: {str(exc)[:80]})")
+    print(f"  drift                {t['drift']:7.2f} s   {steps / t['drift'] / 1e6:6.2f} M run-steps/s")
+    print(f"  batch simulation     {t['batch']:7.2f} s   {steps / t['batch'] / 1e6:6.2f} M run-steps/s   "
+          f"drift / batch = {t['drift'] / t['batch']:.2f}")
+    print(f"  simulate(batch)      {t['core']:7.2f} s   {steps / t['core'] / 1e6:6.2f} M run-steps/s   "
+          f"drift / simulate(batch) = {t['drift'] / t['core']:.2f}")
     print(f"  load average {load()}")
     if args.no_dask:
         return
@@ -132,8 +131,9 @@ def main() -> None:
     except ImportError:
         print(f"  --workers 2          not measured: dask.distributed is not installed ({INSTALL_HINT})")
         return
-    t_one = best(lambda: run_study(study, args.dask_runs), args.dask_repeat)
-    t_two = best(lambda: run_study(study, args.dask_runs, workers=2), args.dask_repeat)
+    t = best_of({"one": lambda: run_study(study, args.dask_runs),
+                 "two": lambda: run_study(study, args.dask_runs, workers=2)}, args.dask_repeat)
+    t_one, t_two = t["one"], t["two"]
     print(f"  one process          {t_one:7.2f} s")
     print(f"  --workers 2          {t_two:7.2f} s   (LocalCluster start included)   speed-up {t_one / t_two:.2f}x")
     print(f"  load average {load()}")
