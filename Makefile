@@ -18,8 +18,8 @@ demo: $(READY)
 	$(BIN)/wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5 --out out
 
 # The browser test (tests/test_html.py) drives Debian's Chromium through its chromedriver:
-# installed with apt when missing and we are root (as CI is); without them that test fails
-# under CI and is skipped, saying why, elsewhere.
+# installed with apt when missing and we are root (as CI is); without them the browser tests
+# fail, saying why (under CI and everywhere else: they never skip).
 BROWSER := /usr/bin/chromedriver
 $(BROWSER):
 	@if [ "$$(id -u)" = 0 ]; then \

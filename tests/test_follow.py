@@ -193,7 +193,7 @@ def test_cli_follow_refusals_are_one_line(tmp_path: FsPath) -> None:
 
 
 def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPath, capsys: pytest.CaptureFixture[str]) -> None:
-    from tests.test_bad_inputs import run_main
+    from tests.cli_helpers import run_main
 
     path = tmp_path / "square.yaml"
     path.write_bytes((ROOT / "paths" / "square.yaml").read_bytes())
