@@ -1010,3 +1010,18 @@ def test_narrow_tyres_stay_dark_enough_to_see_in_a_gif(tmp_path) -> None:
     w = robot.arrays()
     share = float(np.sum(2 * w.a * 0.4 * w.a)) / (robot.body.length * robot.body.width)  # tyres (2a x 0.4a) / body
     assert count(C.WHEEL) >= 0.8 * share * drawn, (count(C.WHEEL), share * drawn)
+
+
+@pytest.mark.parametrize("size", [(400, 200), (200, 200), (1920, 1080)])
+def test_every_png_axis_label_is_inside_the_picture(size: tuple[int, int]) -> None:
+    from wheelsim.pictures.plot import figure_png
+
+    traj, robot = closed_form(MECANUM, [1.0, 2.0, 2.0, 1.0], T=3.0)
+    fig = figure_png(traj, robot, size)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    labels = [a.xaxis.label for a in fig.axes if a.get_xlabel()] + [a.yaxis.label for a in fig.axes if a.get_ylabel()]
+    assert len(labels) >= 5
+    for text in labels:
+        box = text.get_window_extent(renderer)
+        assert 0 <= box.x0 and box.x1 <= size[0] and 0 <= box.y0 and box.y1 <= size[1], (text.get_text(), box, size)

@@ -425,7 +425,30 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
 
     ``theta`` optionally gives per-state wheel angles (N+1, n) in radians (steering).
     ``path`` optionally gives a path (P, 2) in m to draw under the trail (``wheelsim follow``).
+    Below about 3/4 of the default size matplotlib's fixed paddings (points, not scaled with
+    the font) outgrow the margins: there the axis labels are measured once and the margins
+    widened until they are inside the picture.
     """
+    fig = _figure_png(traj, robot, size, theta, path, (0.0, 0.0))
+    if min(size[0] / 1280, size[1] / 640) >= 0.75:
+        return fig
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    labels = [a.xaxis.label for a in fig.axes if a.get_xlabel()]
+    ylabels = [a.yaxis.label for a in fig.axes if a.get_ylabel()]
+    low = min((t.get_window_extent(renderer).y0 for t in labels), default=FRAME_PAD_PX)
+    west = min((t.get_window_extent(renderer).x0 for t in ylabels), default=FRAME_PAD_PX)
+    extra = (max(0.0, FRAME_PAD_PX - west), max(0.0, FRAME_PAD_PX - low))
+    return fig if max(extra) <= 0 else _figure_png(traj, robot, size, theta, path, extra)
+
+
+FRAME_PAD_PX = 2.0
+"""Axis labels stay at least this many pixels inside the picture."""
+
+
+def _figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int], theta: np.ndarray | None,
+                path: np.ndarray | None, extra: tuple[float, float]) -> Any:
+    """:func:`figure_png` with ``extra`` (left, bottom) pixels of margin."""
     w_px, h_px = size
     k = font_scale(size, (1280, 640))
     fs = 9.0 * k
@@ -443,8 +466,8 @@ def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 64
     labels_w = [f"{i} {name}" for i, name in enumerate(fp.names)]
     longest = max([len(s) for s in labels_w] + [14])
     legend_w = min(0.3 * w_px, (0.5 * (longest + 2) + 3.5) * em * 0.8)
-    top, bottom = 4.4 * em, 3.3 * em
-    left = 6.2 * em
+    top, bottom = 4.4 * em, 3.3 * em + extra[1]
+    left = 6.2 * em + extra[0]
     split = 0.46 * w_px
     # Path panel: left part, square-ish, equal axes.
     path_box = (left, bottom, split - left - 1.0 * em, h_px - top - bottom)
