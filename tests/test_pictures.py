@@ -1010,6 +1010,11 @@ def test_narrow_tyres_stay_dark_enough_to_see_in_a_gif(tmp_path) -> None:
     w = robot.arrays()
     share = float(np.sum(2 * w.a * 0.4 * w.a)) / (robot.body.length * robot.body.width)  # tyres (2a x 0.4a) / body
     assert count(C.WHEEL) >= 0.8 * share * drawn, (count(C.WHEEL), share * drawn)
+    # the PNG's end footprint likewise, where its tyres are as narrow (640 x 320)
+    write_png(traj, robot, tmp_path / "x.png", size=(640, 320))
+    png = np.asarray(Image.open(tmp_path / "x.png").convert("RGB"))
+    count = lambda c: int(np.all(png == c, axis=-1).sum())  # noqa: E731
+    assert count(C.WHEEL) >= 0.8 * share * (count(C.BODY_FILL) + count(C.WHEEL)), (count(C.WHEEL), count(C.BODY_FILL))
 
 
 @pytest.mark.parametrize("size", [(400, 200), (200, 200), (1920, 1080)])

@@ -54,7 +54,7 @@ REAL_TIME_MAX = 60.0
 """Runs up to this long (s) play in real time by default; longer ones faster (auto_speed)."""
 
 NARROW_TYRE_PX = 8.0
-"""Tyres narrower than this in a GIF get no roller stripes and a slimmer spin arrow."""
+"""Tyres narrower than this in a GIF get no roller stripes and a slimmer spin arrow (PNG: plot.NARROW_TYRE_PX)."""
 RESERVED = 16
 """Palette entries at the top (256 - RESERVED ...) kept for the moving things' colours."""
 _DYNAMIC = {

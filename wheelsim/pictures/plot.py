@@ -48,6 +48,8 @@ PATH_TOL_PX = 0.5
 """Each stretch of the drawn path stays within this many pixels of the full one (what a
 retraced lap adds is dropped within 1 px in all: decimate.path_pieces)."""
 SKID_TOL = draw.SKID
+NARROW_TYRE_PX = 6.0
+"""Tyres narrower than this are drawn without stripes or paper edge, with a slim spin arrow."""
 REFERENCE_WIDTH = 3.0
 """Points: how wide the path asked for (``follow``) is drawn under the trail, at scale 1."""
 
@@ -206,8 +208,13 @@ def reference_line(ax: Axes, path: np.ndarray | None, limits: tuple[float, float
 
 
 def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np.ndarray | None,
-                    signs: np.ndarray | None, skid: np.ndarray | None, style: str, zorder: float, lw: float) -> None:
-    """One footprint: style 'end' (full ink), 'start' (pale, or outline only) or 'ghost'."""
+                    signs: np.ndarray | None, skid: np.ndarray | None, style: str, zorder: float, lw: float,
+                    narrow: bool = False) -> None:
+    """One footprint: style 'end' (full ink), 'start' (pale, or outline only) or 'ghost'.
+
+    ``narrow``: the tyres are a few pixels wide: no stripes, no paper edge, a slim spin arrow
+    (as the GIF draws them), so they still read as dark tyres.
+    """
     from matplotlib.collections import LineCollection, PolyCollection
 
     body = draw.to_world(fp.body, pose)
@@ -227,19 +234,19 @@ def _draw_footprint(ax: Axes, fp: draw.Footprint, pose: np.ndarray, *, theta: np
                                      edgecolors=[C.mpl(edge)], linewidths=0.9 * lw,
                                      linestyles=dashed, alpha=alpha, zorder=zorder))
     # tyres that touch (the seed's mecanum) stay apart by a thin paper-white edge
-    edges = [C.mpl(C.SLIP) if skid is not None and skid[i] else C.mpl(C.PAPER if style == "end" else C.GHOST)
-             for i in range(fp.n)]
+    edges = [C.mpl(C.SLIP) if skid is not None and skid[i] else tyres[i] if narrow
+             else C.mpl(C.PAPER if style == "end" else C.GHOST) for i in range(fp.n)]
     widths = [2.2 * lw if skid is not None and skid[i] else 0.6 * lw for i in range(fp.n)]
     ax.add_collection(PolyCollection(list(wheels), facecolors=tyres, edgecolors=edges, linewidths=widths,
                                      alpha=alpha, zorder=zorder + 0.1))
     if style == "end":
         stripes = draw.to_world(draw.wheel_stripes(fp, theta), pose).reshape(-1, 2, 2)
         stripes = stripes[np.isfinite(stripes).all(axis=(1, 2))]
-        if len(stripes):
+        if len(stripes) and not narrow:
             ax.add_collection(LineCollection(list(stripes), colors=[C.mpl(C.STRIPE)], linewidths=0.5 * lw,
                                              zorder=zorder + 0.2))
         if signs is not None:
-            arrows = draw.to_world(draw.spin_arrows(fp, signs, theta), pose)
+            arrows = draw.to_world(draw.spin_arrows(fp, signs, theta, spread=0.35 if narrow else 0.7), pose)
             keep = np.isfinite(arrows).all(axis=(1, 2))
             if keep.any():
                 ax.add_collection(PolyCollection(list(arrows[keep]), facecolors=[C.mpl(C.SPIN)], edgecolors="none",
@@ -504,7 +511,9 @@ def _figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int], theta: np
         _draw_footprint(ax, fp_draw, traj.pose[g], theta=angles[at[int(g)]], signs=None, skid=None, style="ghost",
                         zorder=2, lw=lw)
     _draw_footprint(ax, fp_draw, traj.pose[0], theta=angles[0], signs=None, skid=None, style="start", zorder=3, lw=lw)
+    narrow = bool(fp.n) and float(np.min(2 * fp_draw.half[:, 1])) / mpp < NARROW_TYRE_PX
     _draw_footprint(ax, fp_draw, traj.pose[-1], theta=angles[-1], signs=signs_end, skid=skid_end, style="end",
+                    narrow=narrow,
                     zorder=4, lw=lw)
     start_box = _bbox(draw.to_world(draw.outline_points(fp_draw, angles[0]), traj.pose[0]))
     end_box = _bbox(draw.to_world(draw.outline_points(fp_draw, angles[-1]), traj.pose[-1]))
