@@ -282,13 +282,14 @@ def _fights(kin: Kinematics) -> bool:
 def _trajectory(name: str, kin: Kinematics, t: np.ndarray, pose: np.ndarray, twist: np.ndarray,
                 omega: np.ndarray, method: str, mode: str) -> Trajectory:
     slip = None
-    if _fights(kin) and kin.batched and omega.strides[0] == 0:
+    fights = _fights(kin)  # an SVD-based analysis: once, not per branch (half of a short run's time)
+    if fights and kin.batched and omega.strides[0] == 0:
         # wheel speeds shared by every member, twist = W omega: slip = (I - M W) omega, one product
         projection = np.eye(len(kin.wheels)) - kin.M @ kin.W
         slip = apply(projection, omega)
-    elif _fights(kin) and kin.batched:
+    elif fights and kin.batched:
         slip = np.subtract(omega, apply(kin.M, twist))
-    elif _fights(kin):
+    elif fights:
         # slip = omega - M zeta, block by block into one buffer (no (N+1, n) temporary)
         slip = np.empty(omega.shape)
         Mt = np.ascontiguousarray(kin.M.T)
