@@ -129,6 +129,22 @@ def test_trajectory_is_run_s_integrator_of_the_applied_twists() -> None:
     assert np.allclose([x, y, psi], traj.pose[-1], atol=1e-9)
 
 
+def test_commands_the_limits_changed_are_kept_as_run_keeps_them() -> None:
+    """Asked for 1.2 m/s with 0.8 m/s wheels (max_speed 8 rad/s x a 0.1 m), every step's
+    wheel speeds are desaturated: the Trajectory keeps what the controller asked (cmd_
+    columns, the limited bands in the pictures), parallel to what the wheels did and beyond
+    the limit, while the wheels sit at it. Within the limits there are no commands."""
+    fast = follow(DIFF, make_path(circle(2.0)), speed=1.2, duration=3.0).trajectory
+    assert fast.command is not None and fast.command.shape == fast.omega.shape
+    asked, done = fast.command[:-1], fast.omega[:-1]
+    np.testing.assert_allclose(np.max(np.abs(done), axis=1), 8.0, rtol=1e-12)
+    assert np.all(np.max(np.abs(asked), axis=1) > 8.0)
+    np.testing.assert_allclose(asked[:, 0] * done[:, 1] - asked[:, 1] * done[:, 0], 0.0, atol=1e-9)
+    assert "cmd_left" in fast.columns()
+    slow = follow(DIFF, make_path(circle(2.0)), speed=0.5, duration=3.0).trajectory
+    assert slow.command is None
+
+
 def test_run_csv_is_a_path_and_errors_name_file_and_line(tmp_path: FsPath) -> None:
     result = wheelsim("run", "robots/differential.yaml", "--omega", "1,2", "--duration", "3", "--no-png", "--no-gif",
                       "--csv", str(tmp_path / "run.csv"))

@@ -34,7 +34,7 @@ applied is the least-squares twist of what the wheels do.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -184,6 +184,7 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
     speed_limited, accel_limited = lim.speed_limited, lim.accel_limited
     twists = np.empty((n_max, 3))
     omegas = np.empty((n_max, n))
+    commands = np.empty((n_max, n))  # the wheel speeds the controller's twist asked for, before the limits
     steers = None if drive is None else np.empty((n_max, len(drive.steered)))
     refs = np.full((n_max + 1, 3), np.nan)
     cross = np.empty(n_max + 1)
@@ -243,6 +244,7 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
                 limited = steered + np.clip(limited - steered, -steer_rate, steer_rate)
             exact = bool(np.all(limited == target_steer))
             steered = limited
+        commands[k] = omega
         worst = float(np.max(np.abs(omega) / max_speed)) if speed_limited else 0.0
         scale = 1.0
         if worst > 1.0:
@@ -275,6 +277,9 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
                               source="path")
     traj = _trajectory(robot, kin, eta, twists[:steps], omegas[:steps], None if steers is None else steers[:steps],
                        drive, dt)
+    if not np.array_equal(commands[:steps], omegas[:steps]):  # the limits changed something: say where, as run does
+        asked = commands[:steps]
+        traj = replace(traj, command=np.vstack([asked, asked[-1:]]))
     return FollowResult(traj, refs[:steps + 1], cross[:steps + 1], reached, float(traj.t[-1]), kind, L, float(speed),
                         desaturated, min_radius if min_radius > 0 else math.inf)
 
