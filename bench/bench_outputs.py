@@ -5,8 +5,9 @@
     a long run's own numbers; both give the same bytes, checked here on 20 million random
     float64 bit patterns too.
 (b) ``wheelsim run robots/mecanum.yaml`` for 600 s at dt 0.001 (600,000 steps) with CSV,
-    PNG and GIF against the same run with --no-png --no-gif: wall time and peak RSS (each a
-    fresh subprocess, peak from wait4's ru_maxrss). Target: both ratios at most 1.5.
+    PNG and GIF against the same run with --no-png --no-gif: wall time, and peak memory as the
+    PSS of the run's processes together (the pictures are drawn in a second process beside
+    the CSV). Target: both ratios at most 1.5.
 (c) ``run --no-csv`` (PNG and GIF) at 1e3, 1e5 and 1e7 steps: wall time and peak RSS.
 (d) the same for a path that retraces itself: the mecanum driving a 1.67 m circle (twist
     0.5, 0, 0.3; dt 0.01), 1e7 steps being 4,800 laps; beside it, ``simulate`` alone in a
@@ -74,29 +75,58 @@ def csv_speed(quick: bool) -> None:
     print(f"    same bytes as repr on {count:,} random float64 bit patterns: yes")
 
 
-def timed_run(args: list[str]) -> tuple[float, float]:
-    """(wall s, peak RSS MB) of ``wheelsim ARGS`` in a fresh process."""
+def _pss_kb(pid: int) -> int:
+    """Proportional set size of a process, kB (shared pages split between their sharers)."""
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("Pss:"))
+    except (OSError, StopIteration):  # the process has just ended
+        return 0
+
+
+def _tree_pss_kb(pid: int) -> int:
+    """PSS of a run and of the process drawing its pictures beside it (cli/background.py)."""
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as f:
+            children = [int(c) for c in f.read().split()]
+    except OSError:
+        children = []
+    return _pss_kb(pid) + sum(_pss_kb(c) for c in children)
+
+
+def timed_run(args: list[str], tree: bool = False) -> tuple[float, float]:
+    """(wall s, peak memory MB) of ``wheelsim ARGS`` in a fresh process: wait4's ru_maxrss, or
+    with ``tree`` the peak of the run's and its picture process's PSS together, sampled every
+    5 ms (a run that draws beside its CSV holds memory in two processes at once; ru_maxrss
+    would report only the larger)."""
     t = time.perf_counter()
     proc = subprocess.Popen([str(SCRIPT), *args], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
+    peak = 0
+    while tree and proc.poll() is None:
+        peak = max(peak, _tree_pss_kb(proc.pid))
+        time.sleep(0.005)
+    _, status, usage = os.wait4(proc.pid, 0) if not tree else (proc.pid, proc.returncode << 8, None)
     wall = time.perf_counter() - t
     err = proc.stderr.read().decode() if proc.stderr else ""
     if proc.stderr:
         proc.stderr.close()
     if os.waitstatus_to_exitcode(status) != 0:
         raise SystemExit(f"wheelsim {' '.join(args)} failed: {err}")
-    return wall, usage.ru_maxrss / 1024
+    return wall, (peak if tree else usage.ru_maxrss) / 1024
 
 
 def run_costs(quick: bool) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         base = ["run", MECANUM, "--omega", "1.5,-1.5,1.5,-1.5", "--duration", "600", "--dt", "0.001", "--out", tmp]
-        plain = timed_run(base + ["--no-png", "--no-gif"])
-        full = timed_run(base)
-        print("(b) run, 600 s at dt 0.001 (600,000 steps), mecanum:")
-        print(f"    --no-png --no-gif   {plain[0]:6.1f} s  {plain[1]:7.0f} MB")
-        print(f"    CSV + PNG + GIF     {full[0]:6.1f} s  {full[1]:7.0f} MB   ratios: time {full[0] / plain[0]:.2f}, "
-              f"memory {full[1] / plain[1]:.2f} (target <= 1.5)")
+        plain = min(timed_run(base + ["--no-png", "--no-gif"]) for _ in range(2))
+        full = min(timed_run(base) for _ in range(2))
+        plain_mem = max(timed_run(base + ["--no-png", "--no-gif"], tree=True)[1] for _ in range(2))
+        full_mem = max(timed_run(base, tree=True)[1] for _ in range(2))
+        print("(b) run, 600 s at dt 0.001 (600,000 steps), mecanum (best of 2 for time; memory: peak PSS of the"
+              " run's processes together, sampled, worst of 2):")
+        print(f"    --no-png --no-gif   {plain[0]:6.1f} s  {plain_mem:7.0f} MB")
+        print(f"    CSV + PNG + GIF     {full[0]:6.1f} s  {full_mem:7.0f} MB   ratios: time {full[0] / plain[0]:.2f}, "
+              f"memory {full_mem / plain_mem:.2f} (target <= 1.5)")
         print("(c) run --no-csv (PNG + GIF), mecanum, dt 0.001:")
         for steps in (1_000, 100_000) if quick else (1_000, 100_000, 10_000_000):
             wall, rss = timed_run(["run", MECANUM, "--omega", "1.5,-1.5,1.5,-1.5", "--duration", f"{steps * 0.001:g}",

@@ -7,6 +7,7 @@ writers and prints a summary. :func:`plan_outputs` lists the files to write, one
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from collections.abc import Callable
@@ -23,7 +24,7 @@ from ..model.robotfile import load_robot
 from ..output.budget import check_run, parse_size, run_columns
 from ..output.outputset import OutputSet
 from ..simulation.timegrid import DEFAULT_DURATION
-from . import app, progress, report
+from . import app, background, progress, report
 from .common import WRITTEN, echo, echo_json, parse_floats, warn, wrote
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
@@ -232,8 +233,22 @@ def write_outputs(outputs: list[Output], outs: OutputSet, traj: Trajectory, rob:
     return the summary's files (csv, png, gif: the path written, or None)."""
     files: dict[str, str | None] = {"csv": None, "png": None, "gif": None}
     with outs:
-        for item in outputs:
-            item.write(traj, rob, outs.temp(item.key))
+        temps = {item.key: outs.temp(item.key) for item in outputs}
+        here = [item for item in outputs if item.key == "csv"]
+        drawn = [item for item in outputs if item.key != "csv"]
+        if here and drawn and background.can_fork():  # the CSV here, the pictures beside it
+            child = background.Background([(functools.partial(item.write, traj, rob), temps[item.key])
+                                           for item in drawn])
+            try:
+                for item in here:
+                    item.write(traj, rob, temps[item.key])
+                child.finish()
+            except BaseException:  # an interrupt or a failure here: the child's work is moot
+                child.stop()
+                raise
+        else:
+            for item in outputs:
+                item.write(traj, rob, temps[item.key])
         files.update(outs.commit())
     WRITTEN.extend(path for path in files.values() if path)
     return files

@@ -1,0 +1,127 @@
+"""Pictures drawn in a second process while the first writes the CSV (two cores, one run).
+
+A long run's CSV (formatting numbers) and its pictures (matplotlib, a GIF's frames) each
+take about a second at 600,000 steps, and neither needs the other: drawn side by side they
+cost the longer of the two instead of the sum. The child is a ``fork`` of this process, so
+it reads the Trajectory's arrays where they are (copy-on-write, nothing pickled or copied);
+it writes only into the output set's temporary files, which this process already made and
+will commit or remove. Its stderr (notes, warnings) is kept and replayed here when it ends,
+so the order of a run's messages does not depend on which process finished first; its
+progress bars are off (its stderr is not a terminal).
+
+Used only where it is safe and useful: ``os.fork`` exists, there are two or more CPUs, and
+this process runs a single thread (forking a threaded process can leave a lock held in the
+child). Otherwise the outputs are written one after the other, as before.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import pickle
+import signal
+import sys
+import threading
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from ..errors import WheelsimError
+
+Writer = Callable[[str], object]
+"""Writes one output to the temporary path it is given."""
+
+
+def can_fork() -> bool:
+    """Whether a second process may draw: fork exists, 2+ CPUs, and no other thread runs here."""
+    return hasattr(os, "fork") and (os.cpu_count() or 1) > 1 and threading.active_count() == 1
+
+
+class Background:
+    """Writers run in a forked child; :meth:`finish` waits for it and raises what it raised."""
+
+    def __init__(self, writers: Sequence[tuple[Writer, str]]) -> None:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        read, write = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            os.close(read)
+            _child(writers, write)
+        os.close(write)
+        self.pid, self._read, self._done = pid, read, False
+
+    def finish(self) -> None:
+        """Wait for the child; replay its stderr; re-raise its WheelsimError (or fail loudly)."""
+        read, self._read = self._read, -1  # the file object below owns (and closes) it
+        with os.fdopen(read, "rb") as pipe:
+            data = pipe.read()
+        _, status = os.waitpid(self.pid, 0)
+        self._done = True
+        if not data:
+            raise RuntimeError(f"the picture process ended without a word (wait status {status})")
+        err_text, error, crash = pickle.loads(data)
+        if err_text:
+            sys.stderr.write(err_text)
+            sys.stderr.flush()
+        if error is not None:
+            raise error
+        if crash is not None:  # a bug, not bad input: shown as the traceback it was
+            raise RuntimeError(f"drawing the pictures failed in the picture process:\n{crash}")
+
+    def stop(self) -> None:
+        """End the child now (this process was interrupted or failed); its files are temporaries
+        the output set removes. Nothing to do once :meth:`finish` has collected it."""
+        if self._done:
+            return
+        self._done = True
+        # not yet collected, so the pid is still the child's; SIGTERM lets it unwind and remove
+        # the temporaries its writers made (a GIF is written through its own atomic file)
+        os.kill(self.pid, signal.SIGTERM)
+        deadline = time.monotonic() + STOP_WAIT
+        while os.waitpid(self.pid, os.WNOHANG) == (0, 0):
+            if time.monotonic() > deadline:
+                os.kill(self.pid, signal.SIGKILL)
+                os.waitpid(self.pid, 0)
+                break
+            time.sleep(0.005)
+        if self._read >= 0:
+            os.close(self._read)
+
+
+STOP_WAIT = 5.0
+"""Seconds a stopped child has to remove its temporaries before it is killed."""
+
+
+class _Stopped(BaseException):
+    """Raised in the child by a signal: unwinds its writers (removing their temporaries)."""
+
+
+def _stopped(signum: int, frame: object) -> None:
+    raise _Stopped(signum)
+
+
+def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
+    status = 0
+    try:
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, _stopped)  # the parent reports the interruption; the child unwinds and ends
+        captured = io.StringIO()
+        sys.stdout = sys.stderr = captured
+        error: WheelsimError | None = None
+        crash: str | None = None
+        try:
+            for write, path in writers:
+                write(path)
+        except WheelsimError as exc:
+            error = exc
+        except Exception:  # noqa: BLE001  (reported to the parent as a traceback, never swallowed)
+            crash = traceback.format_exc()
+        payload: Any = (captured.getvalue(), error, crash)
+        with os.fdopen(fd, "wb") as pipe:
+            pipe.write(pickle.dumps(payload))
+    except BaseException:  # noqa: BLE001  (anything else: the parent sees an empty pipe and says so)
+        status = 1
+    finally:
+        os._exit(status)
