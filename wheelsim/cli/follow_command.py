@@ -9,7 +9,6 @@ temporaries, put in place together, one ``wrote:`` line per file.
 from __future__ import annotations
 
 import math
-import os
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
@@ -22,11 +21,11 @@ from ..output.outputset import OutputSet
 from . import app, progress, report
 from .common import echo, echo_json, parse_floats, warn, wrote
 from .run_command import Output, _show, check_picture_paths, write_outputs
+from .run_command import plan_outputs as run_plan
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..follow.loop import FollowResult
     from ..follow.path import Path
-    from ..simulation.trajectory import Trajectory
 
 OPTION_NAMES = {"speed": "--speed", "lookahead": "--lookahead", "tolerance": "--tolerance", "dt": "--dt",
                 "duration": "--duration", "controller": "--controller", "initial": "--initial",
@@ -91,12 +90,8 @@ def follow_command(
     if initial is not None:
         pose0 = parse_floats(initial, "--initial", 3, "numbers x,y,psi (m, m, degrees)")
         pose0[2] = math.radians(pose0[2])
-    if gif is not None or not no_gif:
-        from ..pictures.animate import check_frame_options
-
-        check_frame_options(fps, max_frames)
     found: dict[str, Any] = {}  # the result, for the writers (they run after follow())
-    outputs = plan_outputs(rob.name, course, found, out, csv, None if no_png else png or "",
+    outputs = plan_outputs(rob, course, found, out, csv, None if no_png else png or "",
                            None if no_gif else gif or "", html, fps, max_frames)
     outs = OutputSet({item.key: item.path for item in outputs}, {"robot file": robot, "path": path})
     check_picture_paths(outputs)
@@ -127,54 +122,21 @@ def follow_command(
         warn(f"{robot}: {text}")
 
 
-def plan_outputs(name: str, course: Path, found: dict[str, Any], out: str, csv: str | None, png: str | None,
+def plan_outputs(rob: Robot, course: Path, found: dict[str, Any], out: str, csv: str | None, png: str | None,
                  gif: str | None, html: str | None, fps: float | None, max_frames: int) -> list[Output]:
-    """The files ``follow`` writes, as ``run``'s :class:`Output` list (CSV always).
-
-    ``png`` / ``gif``: None to skip, "" for ``OUT/<robot>-follow.<ext>``; ``html``: None or
-    its path. Every picture draws ``course`` under the trail; the CSV gains the reference
-    columns. The writers read the follow result from ``found["result"]``.
-    """
-    def where(given: str | None, ext: str) -> str:
-        return given if given else os.path.join(out, f"{name}-follow.{ext}")
-
-    def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..output.csvfile import write_csv as write
-
+    """The files ``follow`` writes: ``run``'s, named ``OUT/<robot>-follow.<ext>`` (CSV always),
+    every picture drawing ``course`` under the trail, the CSV gaining the reference columns
+    of the follow result the command leaves in ``found["result"]``."""
+    def columns() -> dict[str, np.ndarray]:
         res: FollowResult = found["result"]
         extra = {"ref_x": res.reference[:, 0], "ref_y": res.reference[:, 1], "ref_psi": res.reference[:, 2],
                  "cross_track": res.cross_track}
         if course.psi is None:
             del extra["ref_psi"]
-        write(traj, file, extra, progress=progress.bar("CSV", "rows"))
+        return extra
 
-    def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..pictures.plot import write_png as plot
-
-        with progress.phase("PNG"):
-            plot(traj, robot, file, follow_path=course.xy)
-
-    def write_gif(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..pictures.animate import write_gif as animate
-        from .picture_commands import announce_gif, fps_warning, gif_progress
-
-        fps_warning(fps, traj)
-        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(),
-                             reference=course.xy))
-
-    def write_html(traj: Trajectory, robot: Robot, file: str) -> None:
-        from ..pictures.html import write_html as page
-
-        page(traj, robot, file, reference=course.xy, title=f"wheelsim follow: {robot.name} on {course.source}")
-
-    outputs = [Output("csv", where(csv, "csv"), write_csv)]
-    if png is not None:
-        outputs.append(Output("png", where(png, "png"), write_png))
-    if gif is not None:
-        outputs.append(Output("gif", where(gif, "gif"), write_gif))
-    if html is not None:
-        outputs.append(Output("html", html, write_html))
-    return outputs
+    return run_plan(rob, out, csv or "", png, gif, fps, max_frames, html=html, stem=f"{rob.name}-follow",
+                    reference=course.xy, title=f"wheelsim follow: {rob.name} on {course.source}", columns=columns)
 
 
 def summary(res: Any, source: str, length: float, files: dict[str, str | None]) -> dict[str, Any]:

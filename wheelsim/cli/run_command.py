@@ -179,38 +179,44 @@ def _looks_like_radians(psi_deg: float) -> bool:
 
 def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: str | None,
                  fps: float | None, max_frames: int, *, every: int = 1, speed: float | None = None,
-                 html: str | None = None) -> list[Output]:
+                 html: str | None = None, stem: str | None = None, reference: np.ndarray | None = None,
+                 title: str | None = None, columns: Callable[[], dict[str, np.ndarray]] | None = None
+                 ) -> list[Output]:
     """The files to write, their options checked before anything is simulated.
 
-    ``csv`` / ``png`` / ``gif``: None to skip, "" for the default path under ``out``; ``html``:
-    None to skip, else its path. The paths themselves are checked by the :class:`OutputSet`
-    the run writes them through, a picture path's extension by :func:`check_picture_paths`.
+    ``csv`` / ``png`` / ``gif``: None to skip, "" for ``OUT/<stem>.<ext>`` (stem: the robot's
+    name); ``html``: None to skip, else its path. The paths themselves are checked by the
+    :class:`OutputSet` the run writes them through, a picture path's extension by
+    :func:`check_picture_paths`. ``follow`` adds ``reference`` (P, 2), m, the path drawn
+    under the trail, the page's ``title``, and ``columns()``: extra CSV columns, asked for
+    when the CSV is written (the run they describe does not exist yet).
     """
     def path(given: str | None, ext: str) -> str:
-        return given if given else os.path.join(out, f"{rob.name}.{ext}")
+        return given if given else os.path.join(out, f"{stem or rob.name}.{ext}")
 
     def write_gif(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.animate import write_gif as animate  # matplotlib only for runs that draw
         from .picture_commands import announce_gif, fps_warning, gif_progress
 
         fps_warning(fps, traj)
-        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(), speed=speed))
+        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(), speed=speed,
+                             reference=reference))
 
     def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.plot import write_png as plot
 
         with progress.phase("PNG"):
-            plot(traj, robot, file)
+            plot(traj, robot, file, reference=reference)
 
     def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..output.csvfile import write_csv as write
 
-        write(traj, file, every=every, progress=progress.bar("CSV", "rows"))
+        write(traj, file, None if columns is None else columns(), every=every, progress=progress.bar("CSV", "rows"))
 
     def write_html(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.html import write_html as page
 
-        page(traj, robot, file)
+        page(traj, robot, file, reference=reference, title=title)
 
     outputs = []
     if csv is not None:

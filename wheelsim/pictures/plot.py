@@ -609,7 +609,7 @@ def _figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int], theta: np
 
 def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
               size: tuple[int, int] = (1280, 640), theta: np.ndarray | None = None,
-              follow_path: np.ndarray | None = None) -> None:
+              reference: np.ndarray | None = None) -> None:
     """Write the PNG of a run to ``path`` atomically (temporary file beside it, then rename).
 
     Args:
@@ -619,7 +619,7 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
             writable (else OutputError). Another extension is an OptionError.
         size: (width, height) in pixels; fonts and lines scale with it.
         theta: optional per-state wheel angles (N+1, n), radians, for steered wheels.
-        follow_path: optional path (P, 2), m, drawn under the trail (``wheelsim follow``).
+        reference: optional path (P, 2), m, drawn under the trail (``wheelsim follow``).
 
     Raises:
         OutputError: the run cannot be drawn (non-finite poses, or beyond 1e12 m).
@@ -627,7 +627,7 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
     size = check_size(size, "--png-size")
     check_extension(path, ".png", "path")
     check_drawable(traj, path)
-    fig = figure_png(traj, robot, size, theta, follow_path)
+    fig = figure_png(traj, robot, size, theta, reference)
     with atomic_file(os.fspath(path), "wb") as f:
         # No Software/date chunks: the same run gives the same bytes.
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})
