@@ -11,7 +11,9 @@ noisy machine:
 - the bare ``integrate()`` call (exact) on precomputed (N, 3) twists;
 - a per-step Python loop written as the seed writes it (J(psi) built each step,
   zeta = W omega, eta += dt J zeta), measured only up to ``--loop-max`` steps (it is slow);
-  larger N reuse the rate of the largest loop measured, marked with '*'.
+  larger N reuse the rate of the largest loop measured, marked with '*';
+- at N = 1e6, where simulate's time goes: each stage of its path timed alone, against the
+  time that 80x the loop's rate allows (issue 9's target).
 
 Peak memory is tracemalloc's peak during ``simulate(..., integrator="exact")`` divided by N,
 outputs included (the input omega array is allocated before tracing starts). Times are the
@@ -132,7 +134,50 @@ def main() -> None:
         del omega, twists, runs  # free this size before allocating the next
     print("# B/step: tracemalloc peak of simulate(exact) / N; the Trajectory alone is "
           "t 8 + pose 24 + twist 24 + omega 32 + slip 32 = 120 B/step")
+    if loop_rate is not None and max(sizes) >= 10**6:
+        breakdown(robot, kin, rng.uniform(-3.0, 3.0, size=(10**6, 4)), loop_rate)
     batch_vs_single(robot, rng, args.batch, args.batch_steps)
+
+
+def breakdown(robot, kin: Kinematics, omega: np.ndarray, loop_rate: float) -> None:
+    """Where simulate's time goes at N = 1e6: each stage of its one path timed alone (best of
+    five, in the order simulate runs them), against the time 80x the seed's loop allows."""
+    from wheelsim.kinematics.limits import Limits
+    from wheelsim.simulation import simulator
+    from wheelsim.simulation.inputs import WheelSpeeds
+    from wheelsim.simulation.limiting import limit_commands
+    from wheelsim.simulation.plan import extend, make_plan
+    from wheelsim.simulation.timegrid import grid_times
+
+    n = len(omega)
+    inp = WheelSpeeds(omega)
+    plan, _ = make_plan(inp, kin, DT, None)
+    lim = Limits.of(robot)
+    pose = integrate(plan.twist, DT)
+    t = grid_times(n, n * DT)
+    rows, twist = extend(plan.omega), extend(plan.twist)
+    stages = {
+        "input check (WheelSpeeds: shape, finite)": lambda: WheelSpeeds(omega),
+        "plan (wheel speeds copied, twists W omega)": lambda: make_plan(inp, kin, DT, None),
+        "motor limits (all within max_speed?)": lambda: limit_commands(plan.omega, plan.twist, False, lim, DT,
+                                                                      lambda w, _s: w @ kin.W.T),
+        "integration (exact)": lambda: integrate(plan.twist, DT),
+        "time grid": lambda: grid_times(n, n * DT),
+        "slip (omega - M zeta) and the Trajectory": lambda: simulator._trajectory(
+            robot.name, kin, t, pose, twist, rows, "exact", "hold"),
+        "simulate(), all of it": lambda: simulate(robot, omega=omega, dt=DT),
+    }
+    times = {name: best_time(fn, 5) for name, fn in stages.items()}
+    budget = n / (80 * loop_rate)
+    print(f"# where simulate's time goes, N = 1e6 (ms, best of 5); 80x the loop allows {budget * 1e3:.1f} ms:")
+    for name, seconds in times.items():
+        print(f"#   {name:<46} {seconds * 1e3:6.1f}")
+    whole = times.pop("simulate(), all of it")
+    parts = sum(times.values())
+    print(f"#   the stages alone add up to {parts * 1e3:.1f} ms (each repeated on warm caches and reused memory); "
+          f"in one simulate() every array is new: {whole * 1e3:.1f} ms")
+    print(f"#   the integration alone leaves {(budget - times['integration (exact)']) * 1e3:.1f} ms of the 80x budget "
+          f"for the other stages, which take {(parts - times['integration (exact)']) * 1e3:.1f} ms alone")
 
 
 def batch_vs_single(robot, rng: np.random.Generator, size: int, steps: int) -> None:
