@@ -15,6 +15,8 @@ under the same load), in this one process:
   slip and encoder noise on top;
 - ``simulate(batch)``: ``wheelsim.simulate`` of a RobotBatch of the same size (block by block,
   1000 robots at a time), which also computes every member's twists, wheel speeds and slip;
+- the floor no study can go below: the batch simulation twice (truth and odometry) plus the
+  four normal draws per run-step alone, against ``simulate(batch)`` (issue 12's 2x target);
 - ``--workers 2``: ``--dask-runs`` runs on a 2-process LocalCluster (cluster start included)
   against the same runs in this process, best of ``--dask-repeat`` (needs dask.distributed,
   the ``wheelsim[dask]`` extra; without it the bench says so and skips this part).
@@ -113,15 +115,30 @@ def main() -> None:
                                   dy=params[:, 3], phi=params[:, 4])
             simulate(batch, omega=dphi / dt, dt=dt)
 
+    sub, n = sub_batch(study), dphi.shape[1]
+    slip_buf, enc_buf = np.empty((sub, n, args.steps)), np.empty((sub, n, args.steps + 1))
+
+    def draws_alone() -> None:
+        """The study's four normal draws per run-step (slip and encoder, two wheels), nothing else."""
+        rng = np.random.default_rng(1)
+        for _, size in blocks_of(args.runs):
+            for r0 in range(0, size, sub):
+                rng.standard_normal(out=slip_buf[:min(sub, size - r0)])
+                rng.standard_normal(out=enc_buf[:min(sub, size - r0)])
+
     # interleaved, so that a ratio compares runs made under the same load
-    t = best_of({"drift": lambda: run_study(study, args.runs), "batch": batch_alone, "core": core_batch},
-                args.repeat)
+    t = best_of({"drift": lambda: run_study(study, args.runs), "batch": batch_alone, "core": core_batch,
+                 "draws": draws_alone}, args.repeat)
     steps = args.runs * args.steps
     print(f"  drift                {t['drift']:7.2f} s   {steps / t['drift'] / 1e6:6.2f} M run-steps/s")
     print(f"  batch simulation     {t['batch']:7.2f} s   {steps / t['batch'] / 1e6:6.2f} M run-steps/s   "
           f"drift / batch = {t['drift'] / t['batch']:.2f}")
     print(f"  simulate(batch)      {t['core']:7.2f} s   {steps / t['core'] / 1e6:6.2f} M run-steps/s   "
           f"drift / simulate(batch) = {t['drift'] / t['core']:.2f}")
+    floor = 2 * t["batch"] + t["draws"]
+    print(f"  floor: two batch simulations (truth and odometry) + the noise draws ({t['draws']:.2f} s) = {floor:.2f} s,"
+          f" {floor / t['core']:.2f}x simulate(batch); the study's own work (maps, encoders, moments) adds "
+          f"{t['drift'] - floor:.2f} s")
     print(f"  load average {load()}")
     if args.no_dask:
         return
