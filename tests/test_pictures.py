@@ -536,8 +536,9 @@ def test_pieces_stay_within_their_bound_at_every_time(seed: int, n: int, tol: fl
             mp.setattr(decimate, "RETRACE_CHUNK", chunk)
         if part:
             mp.setattr(decimate, "RETRACE_PART", part)
-        if grid:  # the grid pass in chunks of 50 rows: skipped when it would keep most of them
+        if grid:  # the grid pass in chunks of 50 rows, skipped when its first 120 would keep most of theirs
             mp.setattr(decimate, "CHUNK", grid)
+            mp.setattr(decimate, "GRID_TRIAL", 120)
         _check_pieces(seed, n, tol, kind)
 
 

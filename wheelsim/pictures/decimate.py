@@ -28,8 +28,14 @@ import math
 
 import numpy as np
 
-CHUNK = 1 << 20
-"""Rows processed at once by the linear passes (bounds their temporary memory)."""
+CHUNK = 1 << 16
+"""Rows processed at once by the linear passes: their temporaries are a few arrays of this
+many rows (about 2 MB at most), so a picture of a long run holds no copy of a column of it
+(at 1 << 20 rows, the PNG of a 600,000-step run held 30 MB of them at once)."""
+GRID_TRIAL = 1 << 20
+""":func:`path_pieces` skips its grid pass when the first this many rows keep most of theirs
+(steps longer than a cell); a number of rows of its own, so the choice does not follow
+:data:`CHUNK`."""
 RDP_WINDOW = 128
 """Ramer-Douglas-Peucker starts from segments of this many points (see :func:`_rdp`)."""
 RETRACE_CELL = 0.1
@@ -69,18 +75,24 @@ def _grid_rows(px: np.ndarray, cell: float) -> np.ndarray:
 
 def _grid_rows_scaled(xy: np.ndarray, scale: float, cell: float) -> np.ndarray | None:
     """:func:`_grid_rows` of ``xy * scale``, computed chunk by chunk (no scaled copy of the
-    path); None when the first chunk keeps most of its rows (steps longer than a cell: the
-    pass would only cost time), meaning every row."""
+    path); None when the first :data:`GRID_TRIAL` rows keep most of theirs (steps longer
+    than a cell: the pass would only cost time), meaning every row."""
     n = len(xy)
     keep = np.zeros(n, bool)
     keep[0] = keep[-1] = True
+    trial = n > GRID_TRIAL  # then count the changes between rows 0 .. GRID_TRIAL before going on
+    changes = 0
     for start in range(0, n, CHUNK):
         stop = min(n, start + CHUNK + 1)
         cx = np.floor(np.asarray(xy[start:stop, 0], float) * (scale / cell))
         cy = np.floor(np.asarray(xy[start:stop, 1], float) * (scale / cell))
         change = np.flatnonzero((cx[1:] != cx[:-1]) | (cy[1:] != cy[:-1])) + start
-        if start == 0 and n > CHUNK and len(change) > 0.4 * (stop - start):
-            return None
+        if trial:
+            changes += int(np.searchsorted(change, GRID_TRIAL))  # row -> row + 1 changes, row < GRID_TRIAL
+            if stop > GRID_TRIAL:
+                if changes > 0.4 * (GRID_TRIAL + 1):
+                    return None
+                trial = False
         keep[change] = True
         keep[change + 1] = True
     return np.flatnonzero(keep)
@@ -321,9 +333,13 @@ def column_rows(t: np.ndarray, values: np.ndarray, columns: int) -> np.ndarray:
     if not span > 0:
         return np.array([0, n - 1])
     # t increases, so each pixel column is a run of rows: its bounds by one search per column
-    # (floor((t - t0) / span * columns), the last column taking t = tN), not a column per row
-    position = (t - t[0]) / span * columns
-    bounds = np.r_[0, np.searchsorted(position, np.arange(1, columns), side="left"), n]
+    # (floor((t - t0) / span * columns), the last column taking t = tN), not a column per row;
+    # the rows before each bound counted a chunk at a time (no (N,) array of positions)
+    marks = np.arange(1, columns)
+    inner = np.zeros(len(marks), np.int64)
+    for start in range(0, n, CHUNK):
+        inner += np.searchsorted((t[start: start + CHUNK] - t[0]) / span * columns, marks, side="left")
+    bounds = np.r_[0, inner, n]
     picks = [bounds[:-1], bounds[1:] - 1]
     for start, stop in zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True):
         if stop <= start:
