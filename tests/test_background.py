@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import subprocess
 import sys
 import time
+import weakref
 from pathlib import Path
 
 import pytest
@@ -68,6 +70,100 @@ def test_stop_lets_the_child_remove_its_temporaries(tmp_path: Path) -> None:
     child.stop()
     assert not partial.exists()
     child.stop()  # a second stop (or one after finish) does nothing
+
+
+def _freeze_count(path: str) -> None:
+    Path(path).write_text(str(gc.get_freeze_count()))
+
+
+def test_objects_are_frozen_while_the_child_lives_and_thawed_after(tmp_path: Path) -> None:
+    """Frozen, no collection in either process walks (and so copies) the pages they share;
+    once the child is collected, or stopped, this process's objects are collected again."""
+    assert gc.get_freeze_count() == 0
+    child = Background([(_freeze_count, str(tmp_path / "count"))])
+    assert gc.get_freeze_count() > 0
+    child.finish()
+    assert gc.get_freeze_count() == 0
+    assert int((tmp_path / "count").read_text()) > 0  # the child drew with them frozen too
+    child = Background([(_slow, str(tmp_path / "slow.gif"))])
+    assert gc.get_freeze_count() > 0
+    child.stop()
+    assert gc.get_freeze_count() == 0
+
+
+def _rss() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def _big_block_returned(path: str) -> None:
+    import numpy as np
+
+    column = np.ones(2 << 20)  # 16 MB, like a column of a long run; glibc's default would
+    del column                 # now cut blocks up to 16 MB from the heap and keep them
+    before = _rss()
+    block = np.ones(1 << 19)  # 4 MB, like a picture's buffer
+    held = _rss() - before
+    del block
+    Path(path).write_text(f"{held} {_rss() - before}")
+
+
+FRESH = """
+import sys
+from tests.test_background import _big_block_returned, _rss
+from wheelsim.cli.background import Background
+if sys.argv[2] == "trim":
+    blocks = [bytes(64 << 10) for _ in range(320)]  # 20 MB cut from the heap (each under glibc's 128 KiB)
+    del blocks[:-1]  # freed, but held by the process: the last block keeps them from the heap's top
+before = _rss()
+child = Background([(_big_block_returned, sys.argv[1])])
+print(before - _rss())
+_big_block_returned(sys.argv[1] + ".parent")
+child.finish()
+"""
+
+
+def _fresh(*args: str) -> str:
+    """Run FRESH in a new process (this one's malloc was set by the children forked before)."""
+    return subprocess.run([sys.executable, "-c", FRESH, *args], cwd=ROOT, check=True, timeout=60,
+                          capture_output=True, text=True).stdout
+
+
+def test_large_blocks_go_back_to_the_system_when_freed_in_both_processes(tmp_path: Path) -> None:
+    """After the fork, a block of 4 MB (the CSV's, a picture's buffer) is returned when freed,
+    in the child and here, even after a 16 MB one was (glibc's default would then keep it)."""
+    _fresh(str(tmp_path / "rss"), "blocks")
+    for name in ("rss", "rss.parent"):
+        held, left = (int(v) for v in (tmp_path / name).read_text().split())
+        assert held >= 3 << 20, name  # it was there (touched) while in use
+        assert left < 1 << 20, name   # and no longer once freed
+
+
+def test_the_heaps_free_pages_are_given_back_before_the_fork(tmp_path: Path) -> None:
+    assert int(_fresh(str(tmp_path / "rss"), "trim")) > 10 << 20  # most of the 20 MB
+
+
+_CYCLES: list[weakref.ref[object]] = []
+
+
+class _Node:
+    me: object
+
+
+def _leave_a_cycle(path: str) -> None:
+    node = _Node()
+    node.me = node  # a figure is such a cycle: only the collector frees it
+    _CYCLES.append(weakref.ref(node))
+
+
+def _cycle_gone(path: str) -> None:
+    Path(path).write_text(str(_CYCLES[-1]() is None))
+
+
+def test_a_pictures_garbage_is_collected_before_the_next_is_drawn(tmp_path: Path) -> None:
+    child = Background([(_leave_a_cycle, str(tmp_path / "a")), (_cycle_gone, str(tmp_path / "b"))])
+    child.finish()
+    assert (tmp_path / "b").read_text() == "True"
 
 
 PROBE = """

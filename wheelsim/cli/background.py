@@ -12,10 +12,26 @@ progress bars are off (its stderr is not a terminal).
 Used only where it is safe and useful: ``os.fork`` exists, there are two or more CPUs, and
 this process runs a single thread (forking a threaded process can leave a lock held in the
 child). Otherwise the outputs are written one after the other, as before.
+
+Memory (issue 10 asks the run with pictures for at most 1.5x the peak of the run without):
+the two processes share every page of the fork until one of them writes to it, and each
+page written is then held twice. So, before forking, the free pages of the C heap are given
+back (``malloc_trim``) and the Python objects are frozen (``gc.freeze``: no collection in
+either process walks them, so none of their pages is copied just to mark them; unfrozen
+when the child has been collected). After it, both processes have glibc serve blocks of
+128 KiB and more from fresh mappings returned when freed (``mallopt(M_MMAP_THRESHOLD)``;
+by default the threshold grows with the largest block freed, a column of the run, and the
+CSV's and the pictures' buffers would then be cut from the shared heap and kept resident),
+and the child collects between pictures (a matplotlib figure is a reference cycle: without
+it the PNG's is still held while the GIF is drawn). Measured with bench/bench_outputs.py
+(b): 194 MB -> 178 MB for the 600 s run (123 MB without pictures). What is left is mostly
+importing matplotlib (about 34 MB, that only the child does) and its drawing. Where the C
+library has no ``mallopt`` or ``malloc_trim`` (not glibc) those steps are skipped.
 """
 
 from __future__ import annotations
 
+import gc
 import io
 import os
 import pickle
@@ -45,11 +61,20 @@ class Background:
         sys.stdout.flush()
         sys.stderr.flush()
         read, write = os.pipe()
-        pid = os.fork()
+        _malloc("malloc_trim", 0)  # free heap pages shared by the fork would be copied to be reused
+        gc.freeze()
+        try:
+            pid = os.fork()
+        except BaseException:
+            gc.unfreeze()
+            os.close(read)
+            os.close(write)
+            raise
         if pid == 0:  # the child: never returns
             os.close(read)
             _child(writers, write)
         os.close(write)
+        _malloc("mallopt", M_MMAP_THRESHOLD, MMAP_THRESHOLD)  # the CSV's buffers: fresh pages, returned
         self.pid, self._read, self._done = pid, read, False
 
     def finish(self) -> None:
@@ -59,6 +84,7 @@ class Background:
             data = pipe.read()
         _, status = os.waitpid(self.pid, 0)
         self._done = True
+        gc.unfreeze()
         if not data:
             raise RuntimeError(f"the picture process ended without a word (wait status {status})")
         err_text, error, crash = pickle.loads(data)
@@ -76,6 +102,7 @@ class Background:
         if self._done:
             return
         self._done = True
+        gc.unfreeze()
         # not yet collected, so the pid is still the child's; SIGTERM lets it unwind and remove
         # the temporaries its writers made (a GIF is written through its own atomic file)
         os.kill(self.pid, signal.SIGTERM)
@@ -88,6 +115,26 @@ class Background:
             time.sleep(0.005)
         if self._read >= 0:
             os.close(self._read)
+
+
+M_MMAP_THRESHOLD = -3
+"""glibc's ``mallopt`` parameter: blocks at least this large are mmapped (malloc.h)."""
+MMAP_THRESHOLD = 128 * 1024
+"""glibc's own starting value, held fixed (fixing it turns off its growth; 32 KiB to 512 KiB
+measured alike)."""
+
+
+def _malloc(name: str, *args: int) -> None:
+    """Call the C library's ``name(*args)`` if it has one (glibc: ``malloc_trim``, ``mallopt``)."""
+    import ctypes  # only for a run that forks: ``wheelsim matrix`` starts without it
+
+    try:
+        libc = ctypes.CDLL(None)  # this process's own symbols, the C library's among them
+    except OSError:  # pragma: no cover - dlopen(NULL) fails on no POSIX system that forks
+        return
+    function = getattr(libc, name, None)
+    if function is not None:
+        function(*args)
 
 
 STOP_WAIT = 5.0
@@ -105,6 +152,7 @@ def _stopped(signum: int, frame: object) -> None:
 def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
     status = 0
     try:
+        _malloc("mallopt", M_MMAP_THRESHOLD, MMAP_THRESHOLD)  # the pictures' buffers: returned when freed
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, _stopped)  # the parent reports the interruption; the child unwinds and ends
         captured = io.StringIO()
@@ -114,6 +162,7 @@ def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
         try:
             for write, path in writers:
                 write(path)
+                gc.collect()  # this picture's figure (a cycle), before the next is drawn
         except WheelsimError as exc:
             error = exc
         except Exception:  # noqa: BLE001  (reported to the parent as a traceback, never swallowed)
