@@ -15,7 +15,8 @@
     run with --no-png --no-gif, so "pictures" is what they add (best of two runs each).
     Target: that difference grows no more than 3x from 1e3 to 1e7 steps.
 
-Run: make bench (or .venv/bin/python bench/bench_outputs.py [--quick]).
+Run: make bench (or .venv/bin/python bench/bench_outputs.py [--quick] [--part b] [--part d] ...:
+only the parts named, e.g. ``--part b`` for the 600 s run alone).
 """
 
 from __future__ import annotations
@@ -115,7 +116,7 @@ def timed_run(args: list[str], tree: bool = False) -> tuple[float, float]:
     return wall, (peak if tree else usage.ru_maxrss) / 1024
 
 
-def run_costs(quick: bool) -> None:
+def run_costs(quick: bool, steps_too: bool = True) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         base = ["run", MECANUM, "--omega", "1.5,-1.5,1.5,-1.5", "--duration", "600", "--dt", "0.001", "--out", tmp]
         plain = min(timed_run(base + ["--no-png", "--no-gif"]) for _ in range(2))
@@ -127,6 +128,8 @@ def run_costs(quick: bool) -> None:
         print(f"    --no-png --no-gif   {plain[0]:6.1f} s  {plain_mem:7.0f} MB")
         print(f"    CSV + PNG + GIF     {full[0]:6.1f} s  {full_mem:7.0f} MB   ratios: time {full[0] / plain[0]:.2f}, "
               f"memory {full_mem / plain_mem:.2f} (target <= 1.5)")
+        if not steps_too:
+            return
         print("(c) run --no-csv (PNG + GIF), mecanum, dt 0.001:")
         for steps in (1_000, 100_000) if quick else (1_000, 100_000, 10_000_000):
             wall, rss = timed_run(["run", MECANUM, "--omega", "1.5,-1.5,1.5,-1.5", "--duration", f"{steps * 0.001:g}",
@@ -170,11 +173,24 @@ def retraced(quick: bool) -> None:
               f"(budget.PICTURE_BYTES_PER_STEP = {PICTURE_BYTES_PER_STEP})")
 
 
+def parts(argv: list[str]) -> set[str]:
+    """The parts ``--part X`` names (a, b, c, d; (b) and (c) are one pass), or all of them."""
+    named = {argv[i + 1] for i, arg in enumerate(argv[:-1]) if arg == "--part"}
+    unknown = named - set("abcd")
+    if unknown:
+        raise SystemExit(f"bench_outputs: no part {', '.join(sorted(unknown))} (parts: a, b, c, d)")
+    return named or set("abcd")
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
-    run_costs(quick)  # first: a child's ru_maxrss counts the parent's pages it was forked with
-    retraced(quick)
-    csv_speed(quick)
+    chosen = parts(sys.argv[1:])
+    if chosen & {"b", "c"}:
+        run_costs(quick, "c" in chosen)  # first: a child's ru_maxrss counts the parent's pages it was forked with
+    if "d" in chosen:
+        retraced(quick)
+    if "a" in chosen:
+        csv_speed(quick)
 
 
 if __name__ == "__main__":
