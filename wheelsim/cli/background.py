@@ -23,10 +23,11 @@ when the child has been collected). After it, both processes have glibc serve bl
 by default the threshold grows with the largest block freed, a column of the run, and the
 CSV's and the pictures' buffers would then be cut from the shared heap and kept resident),
 and the child collects between pictures (a matplotlib figure is a reference cycle: without
-it the PNG's is still held while the GIF is drawn). Measured with bench/bench_outputs.py
-(b): 194 MB -> 178 MB for the 600 s run (123 MB without pictures). What is left is mostly
-importing matplotlib (about 34 MB, that only the child does) and its drawing. Where the C
-library has no ``mallopt`` or ``malloc_trim`` (not glibc) those steps are skipped.
+it the PNG's is still held while the GIF is drawn). Measured with ``bench/bench_outputs.py
+--part b``: the 600 s run with pictures 194 MB -> 176 MB (124 MB without them; 198 to 202 MB
+before this and the pictures' smaller chunks). What is left is mostly importing matplotlib
+(about 34 MB, that only the child does) and its drawing. Where the C library has no
+``mallopt`` or ``malloc_trim`` (not glibc) those steps are skipped.
 """
 
 from __future__ import annotations
