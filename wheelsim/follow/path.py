@@ -154,7 +154,7 @@ def _csv_path(source: str) -> Path:
         try:
             values = [float(cells[c]) for c in cols]
         except ValueError:
-            bad = next(cells[c] for c in cols if not _number(cells[c]))
+            bad = next(cells[c] for c in cols if not textfile.is_number(cells[c]))
             raise PathFileError(f"{bad.strip()!r} is not a number", source=source, line=i) from None
         if not all(math.isfinite(v) for v in values):
             raise PathFileError("a value is not finite", source=source, line=i)
@@ -163,14 +163,6 @@ def _csv_path(source: str) -> Path:
         raise PathFileError("no points after the header", source=source, line=2)
     data = np.array(rows)
     return make_path(data[:, :2], data[:, 2] if data.shape[1] == 3 else None, source)
-
-
-def _number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _yaml_path(source: str) -> Path:

@@ -57,3 +57,12 @@ def _size(limit: int) -> str:
         if limit >= 1 << shift:
             return f"{limit / (1 << shift):g} {unit}"
     return f"{limit} bytes"
+
+
+def is_number(cell: str) -> bool:
+    """Whether a CSV cell reads as a number (what float() takes: 1, -2.5e3, nan, inf)."""
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True

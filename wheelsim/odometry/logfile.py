@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import LogFileError
 from ..model.robot import Robot
 from ..model.robotfile import did_you_mean
-from ..model.textfile import read_text
+from ..model.textfile import is_number, read_text
 
 KINDS = ("angle", "ticks", "omega")
 MAX_LOG_BYTES = 1 << 30
@@ -180,7 +180,7 @@ def _read_table(source: str) -> tuple[list[str], np.ndarray]:
         try:
             data[i] = [float(c) for c in cells]
         except ValueError:
-            j = next(j for j, c in enumerate(cells) if not _is_float(c))
+            j = next(j for j, c in enumerate(cells) if not is_number(c))
             raise LogFileError(f"{cells[j].strip()!r} is not a number", source=source, field=header[j],
                                line=i + 2) from None
     bad = ~np.isfinite(data)
@@ -188,11 +188,3 @@ def _read_table(source: str) -> tuple[list[str], np.ndarray]:
         r, c = np.argwhere(bad)[0]
         raise LogFileError("a value is not finite", source=source, field=header[c], line=int(r) + 2)
     return header, data
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True

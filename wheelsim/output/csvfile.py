@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from ..errors import OptionError, OutputError, TrajectoryFileError
-from ..model.textfile import read_text
+from ..model.textfile import is_number, read_text
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
@@ -180,7 +180,7 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
         try:
             data[i] = [float(c) for c in cells]
         except ValueError:
-            bad = next(c for c in cells if not _is_float(c))
+            bad = next(c for c in cells if not is_number(c))
             raise TrajectoryFileError(f"{bad!r} is not a number", source=source, line=i + 2) from None
     if not len(data):
         raise TrajectoryFileError("no rows after the header", source=source, line=2)
@@ -208,14 +208,6 @@ EXTRA_COLUMNS = ("ref_x", "ref_y", "ref_psi", "cross_track")
 
 _GROUPS = ("omega_", "cmd_", "slip_", "side_slip_", "steer_", "swivel_")
 """Column groups after t,x,y,psi,u,v,r, in the order write_csv puts them."""
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _parse_header(header: list[str], source: str) -> dict[str, list[str]]:
