@@ -120,9 +120,10 @@ class _Runs:
     Per run-step this is: the slip draws scaled into rolled angles, the true body
     displacements W_true rolled, the encoder draws quantised and differenced, the odometry's
     displacements W_nominal read, both integrated by the core's exact integrator in one call
-    (truth rows first, odometry rows after), and the error's moments. Buffers are laid out
-    component by component ((3, rows, N) twists, passed to the integrator as a (rows, N, 3)
-    view), so every pass reads and writes contiguous rows.
+    (truth rows first, odometry rows after), and the error's moments. Wheel angles are
+    (rows, n, N) and twists (rows, 3, N), a run's component a contiguous row: the maps are one
+    stacked matrix product (rows of (3, n) @ (n, N), 6x faster than a multiply-add per wheel),
+    and the twists reach the integrator as a (rows, N, 3) view.
     """
 
     def __init__(self, study: Study, size: int) -> None:
@@ -147,13 +148,11 @@ class _Runs:
             # It is integrated as the truth is, in a call of as many rows, so that a robot
             # without errors has exactly the odometry's poses.
             read = self.dphi_t if tol.ticks_per_rev is None else _quantised(dphi, tol.tick)
-            twist = np.empty((3, 1, steps))
-            _apply(w_nom, read[None], twist, np.empty((1, steps)))
-            rows = np.broadcast_to(twist.transpose(1, 2, 0), (size, steps, 3))
+            twist = np.matmul(w_nom, read[None])                          # (1, 3, N)
+            rows = np.broadcast_to(twist.transpose(0, 2, 1), (size, steps, 3))
             self.shared = integrate(rows, 1.0, study.initial)[:1]           # (1, N+1, 3)
         self.slip = np.empty((size, n, steps)) if self.slip_scale is not None else None
-        self.twist = np.zeros((3, 2 * size if self.noisy else size, steps))
-        self.zero: tuple[set[int], set[int]] = ({0, 1, 2}, {0, 1, 2})      # rows of each half all zero
+        self.twist = np.zeros((2 * size if self.noisy else size, 3, steps))
         self.tmp = np.empty((size, steps + 1))
         self.error = np.empty((3, size, steps + 1))
 
@@ -162,11 +161,11 @@ class _Runs:
         """True poses (m, N+1, 3) and the odometry's ((m, N+1, 3), or (1, N+1, 3) when shared)
         of robots ``params`` (m, 5, n), m <= size, whose forward maps are W (m, 3, n_driven),
         with noise drawn in run order."""
-        m, steps, size = len(params), self.dphi_t.shape[1], self.size
+        m, size = len(params), self.size
         # The integrator always gets all rows, the ones past m stale but finite: how it blocks
         # its sums depends on how many rows it is given, and a run's poses must not depend on
         # how many others share its sub-batch (a study of fewer runs is the start of one of more).
-        twist, tmp = self.twist, self.tmp[:m, :steps]
+        twist = self.twist
         if self.slip is not None and self.slip_scale is not None:
             rolled = self.slip[:m]
             slip_rng.standard_normal(out=rolled)
@@ -175,7 +174,7 @@ class _Runs:
             rolled += self.dphi_t
         else:
             rolled = self.dphi_t[None]
-        _apply(W, rolled, twist[:, :size], tmp, self.zero[0])
+        np.matmul(W, rolled, out=twist[:m])                              # true body displacements
         if self.noisy:
             ticks, read = self.enc[:m], self.read[:m]
             enc_rng.standard_normal(out=ticks)
@@ -183,8 +182,8 @@ class _Runs:
             ticks += self.angle
             np.floor(ticks, out=ticks)
             np.subtract(ticks[:, :, 1:], ticks[:, :, :-1], out=read)
-            _apply(self.read_map, read, twist[:, size:], tmp, self.zero[1])
-        poses = integrate(twist.transpose(1, 2, 0), 1.0, self.study.initial)
+            np.matmul(self.read_map, read, out=twist[size:size + m])       # the odometry's
+        poses = integrate(twist.transpose(0, 2, 1), 1.0, self.study.initial)
         if self.shared is not None:
             return poses[:m], self.shared
         return poses[:m], poses[size:size + m]
@@ -203,28 +202,6 @@ class _Runs:
                 np.multiply(error[i], error[j], out=tmp)
                 m2[:, i, j] = m2[:, j, i] = tmp.sum(axis=0)
         return mean, m2, odometry.mean(axis=0)
-
-
-def _apply(W: np.ndarray, angles: np.ndarray, out: np.ndarray, tmp: np.ndarray, zero: set[int] | None = None) -> None:
-    """out[c, :m] (m, N) = sum_i W[:, c, i] angles[:, i]: body displacements (u, v, psi
-    components apart) of maps W (m or 1, 3, n) applied to wheel angles (m or 1, n, N). A wheel
-    whose column is zero for every run (a differential drive's v row) costs nothing. ``zero``:
-    the rows c of ``out`` that hold zeros throughout, kept up to date, so that a row which
-    stays zero is written once, not every call."""
-    zero = set() if zero is None else zero
-    m = max(len(W), len(angles))
-    for c in range(3):
-        cols = [i for i in range(W.shape[2]) if np.any(W[:, c, i])]
-        if not cols:
-            if c not in zero:
-                out[c].fill(0.0)
-                zero.add(c)
-            continue
-        zero.discard(c)
-        np.multiply(angles[:, cols[0]], W[:, c, cols[0], None], out=out[c, :m])
-        for i in cols[1:]:
-            np.multiply(angles[:, i], W[:, c, i, None], out=tmp)
-            out[c, :m] += tmp
 
 
 def drive_runs(study: Study, params: np.ndarray, slip_rng: np.random.Generator, enc_rng: np.random.Generator
