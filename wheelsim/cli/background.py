@@ -18,10 +18,11 @@ the two processes share every page of the fork until one of them writes to it, a
 page written is then held twice. So, before forking, the free pages of the C heap are given
 back (``malloc_trim``) and the Python objects are frozen (``gc.freeze``: no collection in
 either process walks them, so none of their pages is copied just to mark them; unfrozen
-when the child has been collected). After it, both processes have glibc serve blocks of
-128 KiB and more from fresh mappings returned when freed (``mallopt(M_MMAP_THRESHOLD)``;
-by default the threshold grows with the largest block freed, a column of the run, and the
-CSV's and the pictures' buffers would then be cut from the shared heap and kept resident),
+when the child has been collected). After it, both processes have glibc serve large blocks
+(this one from 128 KiB, the child from 1 MiB) from fresh mappings returned when freed
+(``mallopt(M_MMAP_THRESHOLD)``; by default the threshold grows with the largest block
+freed, a column of the run, and the CSV's and the pictures' buffers would then be cut from
+the shared heap and kept resident),
 and the child collects between pictures (a matplotlib figure is a reference cycle: without
 it the PNG's is still held while the GIF is drawn). Measured with ``bench/bench_outputs.py
 --part b``: the 600 s run with pictures 194 MB -> 176 MB (124 MB without them; 198 to 202 MB
@@ -75,7 +76,7 @@ class Background:
             os.close(read)
             _child(writers, write)
         os.close(write)
-        _malloc("mallopt", M_MMAP_THRESHOLD, MMAP_THRESHOLD)  # the CSV's buffers: fresh pages, returned
+        _malloc("mallopt", M_MMAP_THRESHOLD, CSV_MMAP_THRESHOLD)
         self.pid, self._read, self._done = pid, read, False
 
     def finish(self) -> None:
@@ -120,9 +121,12 @@ class Background:
 
 M_MMAP_THRESHOLD = -3
 """glibc's ``mallopt`` parameter: blocks at least this large are mmapped (malloc.h)."""
-MMAP_THRESHOLD = 128 * 1024
-"""glibc's own starting value, held fixed (fixing it turns off its growth; 32 KiB to 512 KiB
-measured alike)."""
+CSV_MMAP_THRESHOLD = 128 * 1024
+"""This process's, held fixed (fixing it turns off its growth): glibc's own starting value, so
+the CSV's blocks of text (about 150 KB) are fresh pages too, not cut from the shared heap."""
+PICTURE_MMAP_THRESHOLD = 1 << 20
+"""The child's: at 128 KiB it spent 0.14 s more CPU time (a GIF frame's arrays, 230 KB, mapped
+and faulted in afresh every frame), at 1 MiB nothing measurable, for the same memory."""
 
 
 def _malloc(name: str, *args: int) -> None:
@@ -153,7 +157,7 @@ def _stopped(signum: int, frame: object) -> None:
 def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
     status = 0
     try:
-        _malloc("mallopt", M_MMAP_THRESHOLD, MMAP_THRESHOLD)  # the pictures' buffers: returned when freed
+        _malloc("mallopt", M_MMAP_THRESHOLD, PICTURE_MMAP_THRESHOLD)
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, _stopped)  # the parent reports the interruption; the child unwinds and ends
         captured = io.StringIO()
