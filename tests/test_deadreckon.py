@@ -83,6 +83,25 @@ def test_uneven_time_stamps_are_integrated_exactly(tmp_path: Path) -> None:
     assert np.allclose(traj.pose[:, 1], radius * (1 - np.cos(psi)), atol=1e-13)
 
 
+@pytest.mark.parametrize("times, rate", [
+    (np.concatenate([np.arange(101) * 0.01, 3.0 + np.arange(101) * 0.01]), 4.0),  # 100 Hz, a 2 s dropout
+    (np.array([0.0, 2.0, 4.0]), 5.0),                                          # 0.5 Hz
+])
+def test_odometry_integrates_what_the_encoders_measured_whatever_the_motor_limits(
+        times: np.ndarray, rate: float, tmp_path: Path) -> None:
+    """The robot file's max_speed (6.28 rad/s) limits commands, not measurements: a straight run
+    logged sparsely (a row's angle change is more than 6.28 rad) is a = 0.3 m times the angle."""
+    rows = np.stack([times, rate * times, rate * times], axis=1)
+    (tmp_path / "log.csv").write_text("t,angle_left,angle_right\n" + "".join(
+        ",".join(map(repr, r)) + "\n" for r in rows.tolist()))
+    robot = load_robot(ROBOTS / "differential.yaml")
+    assert robot.wheels[0].max_speed == 6.28
+    traj = dead_reckon(robot, read_log(tmp_path / "log.csv", robot))
+    assert np.allclose(traj.pose[:, 0], 0.3 * rate * times, rtol=0, atol=1e-12)
+    assert np.allclose(traj.pose[:, 1:], 0.0, atol=1e-12)
+    assert np.allclose(traj.omega, rate, rtol=1e-12) and traj.command is None and not traj.limit_notes
+
+
 def _ticks_log(path: Path, t: np.ndarray, angles: np.ndarray, tpr: int) -> None:
     ticks = np.floor(angles * tpr / (2 * math.pi))
     path.write_text("t,ticks_left,ticks_right\n" + "".join(

@@ -99,7 +99,10 @@ def _write(path: Path, header: str, rows: list[list[float]]) -> Path:
 BAD_LOGS = [
     ("t,angle_left,angle_right", [[0, 0, 0], [0.2, 1, 1], [0.1, 2, 2]], [],
      ["log.csv:4", "t", "time does not increase"]),
-    ("t,angle_left,angle_right", [[0, 0, 0], [0.1, 1, 1], [0.1, 2, 2]], [], ["log.csv:4", "time does not increase"]),
+    ("t,angle_left,angle_right", [[0, 0, 0], [0.1, 1, 1], [0.1, 2, 2]], [],
+     ["log.csv:4", "time does not increase (t = 0.1 after 0.1)"]),
+    ("t,angle_left,angle_right", [[0, 0, 0], [1, 1e308, 1e308], [2, -1e308, -1e308]], [],
+     ["log.csv:4", "angle_left", "more than a float can hold"]),
     ("t,angle_left", [[0, 0], [0.1, 1]], [], ["log.csv:1", "angle_right"]),
     ("t,angle_left,omega_right", [[0, 0, 0], [0.1, 1, 1]], [], ["log.csv:1", "mixed"]),
     ("t,angle_left,angle_rihgt", [[0, 0, 0], [0.1, 1, 1]], [], ["log.csv:1", "angle_rihgt", "angle_right"]),
@@ -111,7 +114,7 @@ BAD_LOGS = [
     ("t,ticks_left,ticks_right", [[0, 70000, 100], [0.1, 70001, 200]],
      ["--ticks-per-rev", "1000", "--counter-bits", "16"], ["log.csv:2", "ticks_left", "16-bit"]),
     ("t,ticks_left,ticks_right", [[0, 1.5, 100], [0.1, 3, 200]], ["--ticks-per-rev", "1000"],
-     ["log.csv:2", "whole number"]),
+     ["log.csv:2", "tick count 1.5 is not a whole number"]),
     ("t,ticks_left,ticks_right", [[0, 1, 100], [0.1, 3, 200]], [], ["--ticks-per-rev"]),
     ("t,angle_left,angle_right", [[0, 0, 0]], [], ["at least two rows"]),
 ]
@@ -125,6 +128,18 @@ def test_bad_log_is_one_line(header: str, rows: list[list[float]], extra: list[s
                                "--out", str(tmp_path / "out")], capsys)
     assert_refused(code, out, err, *needles)
     assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
+
+
+def test_overflowing_increments_are_refused_without_a_numpy_warning(tmp_path: Path) -> None:
+    import warnings
+
+    log = read_log(_write(tmp_path / "log.csv", "t,angle_left,angle_right", [[0, 0, 0], [1, 1e308, -1e308],
+                                                                           [2, -1e308, 1e308]]),
+                   load_robot(ROBOTS / "differential.yaml"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(LogFileError, match="more than a float can hold"):
+            log.increments()
 
 
 def test_log_refusals_name_a_bad_cell(tmp_path: Path) -> None:

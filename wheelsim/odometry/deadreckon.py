@@ -5,7 +5,10 @@ displacement W dphi (or a steered robot's W at that step's steering angles), int
 SE(2) exponential. The exact step depends only on the displacement, not on how long it took,
 so the simulator is run on the increments as speeds over steps of 1 "second" and its rates
 (twist, wheel speeds, slip) are divided by each step's real duration afterwards: uneven time
-stamps are integrated exactly, with the very code ``wheelsim run`` uses.
+stamps are integrated exactly, with the very code ``wheelsim run`` uses. The robot file's
+motor and steering limits are left out: they bound what a controller may command, and
+odometry integrates what the encoders measured (an increment over a 1 s step of the
+simulator is no speed, and a sparse log's would otherwise be clipped).
 """
 
 from __future__ import annotations
@@ -44,8 +47,20 @@ def dead_reckon(robot: Robot, log: EncoderLog, ticks_per_rev: int | None = None,
     if initial is None:
         initial = log.truth[0] if log.truth is not None else (0.0, 0.0, 0.0)
     steer = None if log.steer is None else log.steer[:-1]
-    traj = simulate(robot, omega=step, dt=1.0, initial=initial, steer=steer)
+    traj = simulate(unlimited(robot), omega=step, dt=1.0, initial=initial, steer=steer)
     return rescale(traj, log.t)
+
+
+LIMITS = ("max_speed", "max_accel", "max_steer", "max_steer_rate")
+
+
+def unlimited(robot: Robot) -> Robot:
+    """The robot without its motor and steering limits (only limits are removed: no validation
+    is needed, the copy is the same valid robot)."""
+    if not any(getattr(w, name) is not None for w in robot.wheels for name in LIMITS):
+        return robot
+    wheels = [w.model_copy(update=dict.fromkeys(LIMITS)) for w in robot.wheels]
+    return robot.model_copy(update={"wheels": wheels})
 
 
 def rescale(traj: Trajectory, t: np.ndarray) -> Trajectory:

@@ -59,15 +59,22 @@ class EncoderLog:
     truth: np.ndarray | None = None
 
     def increments(self, ticks_per_rev: int | None = None) -> np.ndarray:
-        """(N, n) wheel angle turned over each step, rad."""
-        if self.kind == "omega":
-            return self.values[:-1] * np.diff(self.t)[:, None]
-        step = np.diff(self.values, axis=0)
-        if self.kind == "ticks":
-            if ticks_per_rev is None:
-                raise LogFileError("the log has ticks_ columns: give the encoder's ticks per revolution",
-                                   source="ticks_per_rev", hint="--ticks-per-rev N")
-            step *= 2 * math.pi / ticks_per_rev
+        """(N, n) wheel angle turned over each step, rad; LogFileError where one overflows."""
+        if self.kind == "ticks" and ticks_per_rev is None:
+            raise LogFileError("the log has ticks_ columns: give the encoder's ticks per revolution",
+                               source="ticks_per_rev", hint="--ticks-per-rev N")
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.kind == "omega":
+                step = self.values[:-1] * np.diff(self.t)[:, None]
+            else:
+                step = np.diff(self.values, axis=0)
+                if self.kind == "ticks" and ticks_per_rev is not None:
+                    step *= 2 * math.pi / ticks_per_rev
+        if not np.all(np.isfinite(step)):
+            r, c = np.argwhere(~np.isfinite(step))[0]
+            raise LogFileError(f"the wheel turns by more than a float can hold between lines {r + 2} and {r + 3}",
+                               source=self.source, field=f"{self.kind}_{self.wheels[c]}", line=int(r) + 3,
+                               hint="angles in radians, ticks as counted, speeds in rad/s")
         return step
 
 
@@ -116,7 +123,7 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
     dt = np.diff(t)
     if not np.all(dt > 0):
         k = int(np.argmax(~(dt > 0)))
-        raise LogFileError(f"time does not increase (t = {t[k + 1]!r} after {t[k]!r})", source=source,
+        raise LogFileError(f"time does not increase (t = {float(t[k + 1])!r} after {float(t[k])!r})", source=source,
                            field="t", line=k + 3, hint="rows must be in time order, without repeated times")
     values = data[:, [col[f"{kind}_{w}"] for w in driven]]
     if kind == "ticks":
@@ -130,7 +137,7 @@ def _unwrap(ticks: np.ndarray, bits: int | None, source: str, columns: list[str]
     """Counter values (N+1, n) -> continuous tick counts, unwrapping modulo 2^bits."""
     if np.any(ticks != np.round(ticks)):
         r, c = np.argwhere(ticks != np.round(ticks))[0]
-        raise LogFileError(f"tick count {ticks[r, c]!r} is not a whole number", source=source,
+        raise LogFileError(f"tick count {float(ticks[r, c])!r} is not a whole number", source=source,
                            field=columns[c], line=int(r) + 2)
     step = np.diff(ticks, axis=0)
     if bits is None:
