@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import OptionError, WheelsimError
+from ..model import textfile
 
 WRITTEN: list[str] = []
 """Files this command has put in place so far, so an interruption can say what was written."""
@@ -25,7 +26,7 @@ def parse_floats(text: str, option: str, count: int | None = None, what: str = "
     values = []
     for i, part in enumerate(parts):
         try:
-            value = float(part)
+            value = textfile.number(part)
         except ValueError:
             raise OptionError(f"value {i + 1} ({part!r}) is not a number", source=option,
                               hint=f"give {what} separated by commas, without spaces or units") from None

@@ -152,7 +152,7 @@ def _csv_path(source: str) -> Path:
         if len(cells) != len(header):
             raise PathFileError(f"row has {len(cells)} values, the header has {len(header)}", source=source, line=i)
         try:
-            values = [float(cells[c]) for c in cols]
+            values = [textfile.number(cells[c]) for c in cols]
         except ValueError:
             bad = next(cells[c] for c in cols if not textfile.is_number(cells[c]))
             raise PathFileError(f"{bad.strip()!r} is not a number", source=source, line=i) from None

@@ -59,10 +59,25 @@ def _size(limit: int) -> str:
     return f"{limit} bytes"
 
 
+def plain(text: str) -> bool:
+    """Whether ``text`` has no character that float() would read as part of a number but no
+    file or option of this project means as one: digit-group underscores (float("1_0") is 10)
+    and anything outside ASCII (float("\u0661") is 1, an Arabic-Indic digit)."""
+    return "_" not in text and text.isascii()
+
+
+def number(cell: str) -> float:
+    """A CSV cell or a command-line value as a float: 1, -2.5e3, .5, nan, inf (surrounding
+    spaces allowed); ValueError for anything else, "1_0" and non-ASCII digits included."""
+    if not plain(cell):
+        raise ValueError(f"not a plain number: {cell!r}")
+    return float(cell)
+
+
 def is_number(cell: str) -> bool:
-    """Whether a CSV cell reads as a number (what float() takes: 1, -2.5e3, nan, inf)."""
+    """Whether :func:`number` reads ``cell``."""
     try:
-        float(cell)
+        number(cell)
     except ValueError:
         return False
     return True

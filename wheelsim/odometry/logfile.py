@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import LogFileError
 from ..model.robot import Robot
 from ..model.robotfile import did_you_mean
-from ..model.textfile import is_number, read_text
+from ..model.textfile import is_number, number, plain, read_text
 
 KINDS = ("angle", "ticks", "omega")
 MAX_LOG_BYTES = 1 << 30
@@ -180,12 +180,13 @@ def _read_table(source: str) -> tuple[list[str], np.ndarray]:
     while rows and not rows[-1].strip():
         rows.pop()
     data = np.empty((len(rows), len(header)))
+    convert = float if plain("\n".join(rows)) else number  # one check of the whole text: float() on the fast path
     for i, line in enumerate(rows):
         cells = line.split(",")
         if len(cells) != len(header):
             raise LogFileError(f"row has {len(cells)} values, the header has {len(header)}", source=source, line=i + 2)
         try:
-            data[i] = [float(c) for c in cells]
+            data[i] = [convert(c) for c in cells]
         except ValueError:
             j = next(j for j, c in enumerate(cells) if not is_number(c))
             raise LogFileError(f"{cells[j].strip()!r} is not a number", source=source, field=header[j],

@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from ..errors import OptionError, OutputError, TrajectoryFileError
-from ..model.textfile import is_number, read_text
+from ..model.textfile import is_number, number, plain, read_text
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
@@ -172,13 +172,14 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
     groups = _parse_header(header, source)
     lines = body.splitlines()
     data = np.empty((len(lines), len(header)))
+    convert = float if plain(body) else number  # one check of the whole text keeps float() on the fast path
     for i, line in enumerate(lines):
         cells = line.split(",")
         if len(cells) != len(header):
             raise TrajectoryFileError(f"row has {len(cells)} values, the header has {len(header)}",
                                 source=source, line=i + 2)
         try:
-            data[i] = [float(c) for c in cells]
+            data[i] = [convert(c) for c in cells]
         except ValueError:
             bad = next(c for c in cells if not is_number(c))
             raise TrajectoryFileError(f"{bad!r} is not a number", source=source, line=i + 2) from None

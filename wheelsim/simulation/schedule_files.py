@@ -51,6 +51,7 @@ from typing import Any, Literal, Union
 import numpy as np
 
 from ..errors import ScheduleError
+from ..model import textfile
 from ..model.yamlfile import Path, line_of, parse_yaml, read_text
 
 Frame = Literal["body", "world"]
@@ -258,7 +259,7 @@ def parse_csv_schedule(text: str, source: str = "<schedule>", interp: str | None
         values = []
         for name, cell in zip(header, cells):
             try:
-                value = float(cell)
+                value = textfile.number(cell)
             except ValueError:
                 raise ScheduleError(f"{cell!r} is not a number", source=source, field=name, line=number) from None
             if not math.isfinite(value):
