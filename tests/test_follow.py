@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from tests.cli_helpers import ROOT, assert_clean_refusal, wheelsim
-from wheelsim.errors import KinematicsError, PathFileError
+from wheelsim.errors import KinematicsError, OptionError, PathFileError
 from wheelsim.follow.loop import _step, follow
 from wheelsim.follow.path import load_path, make_path
 from wheelsim.model.robotfile import parse_robot
@@ -103,6 +103,24 @@ def test_a_closed_path_returns_to_the_start(tmp_path: FsPath) -> None:
         end = res.trajectory.pose[-1, :2]
         assert math.dist(end, path.xy[0]) <= 0.05
         assert res.trajectory.distance > 0.9 * path.length  # it went round, not stopped at the start
+
+
+def test_a_path_that_retraces_itself_is_followed_through_its_cusps() -> None:
+    """Out along x, back, and out again: on the overlapping legs the nearest path point is
+    as near on the leg behind as on the leg ahead, and progress must take the one ahead."""
+    path = make_path(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [1.0, 0.0]]), None, "<retrace>")
+    res = follow(X_MECANUM, path, speed=0.5, tolerance=0.05)
+    assert res.reached
+    x = res.trajectory.pose[:, 0]
+    assert np.max(x) > 0.95 and np.min(x[np.argmax(x > 0.95):]) < 0.05  # went out to x = 1 and came back to 0
+    assert res.trajectory.distance > 0.9 * path.length and res.time < 3 * path.length / 0.5
+
+
+def test_a_lookahead_shorter_than_one_step_is_refused() -> None:
+    path = load_path(ROOT / "paths" / "figure8.csv")
+    with pytest.raises(OptionError, match="lookahead") as caught:
+        follow(DIFF, path, speed=0.5, lookahead=1e-9, dt=0.01)
+    assert caught.value.source == "lookahead" and "0.005" in caught.value.message
 
 
 def test_car_refuses_a_corner_tighter_than_its_minimum_radius(tmp_path: FsPath) -> None:

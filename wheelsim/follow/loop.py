@@ -133,6 +133,9 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
     L = default_lookahead(robot, speed) if lookahead is None else float(lookahead)
     if not (math.isfinite(L) and L > 0):
         raise OptionError(f"must be a positive distance, got {lookahead!r}", source="lookahead")
+    if L < speed * dt:  # a target nearer than one step's travel is overshot every step: the robot chatters
+        raise OptionError(f"{L:.3g} m is less than one step's travel (speed {speed:g} m/s x dt {dt:g} s = "
+                          f"{speed * dt:.3g} m)", source="lookahead", hint="a longer lookahead, or a smaller dt")
     total = 3.0 * path.length / speed + 10.0 if duration is None else float(duration)
     n_max = step_count(round(total / dt) * dt if duration is None else total, dt)
     if n_max > MAX_FOLLOW_STEPS:
@@ -381,6 +384,15 @@ def _nearest(path: Path, x: float, y: float, prog: float, L: float) -> tuple[flo
     qx, qy = a[:, 0] + f * d[:, 0], a[:, 1] + f * d[:, 1]
     dist2 = (x - qx) ** 2 + (y - qy) ** 2
     j = int(np.argmin(dist2))
+    near = np.flatnonzero(dist2 <= (math.sqrt(float(dist2[j])) + 1e-9) ** 2)
+    if len(near) > 1:
+        # Where legs overlap (a path that retraces itself) a point is as near on several legs:
+        # take the one whose arclength is nearest the progress, and of two as near the one
+        # ahead, so progress neither turns back at a cusp nor jumps a leg ahead.
+        arc = s[i0 + near] + f[near] * np.sqrt(seg2[near])
+        gap = np.abs(arc - prog)
+        ties = np.flatnonzero(gap <= float(np.min(gap)) + 1e-9)
+        j = int(near[ties[np.argmax(arc[ties])]])
     side = d[j, 0] * (y - qy[j]) - d[j, 1] * (x - qx[j])
     dist = math.sqrt(float(dist2[j]))
     return float(s[i0 + j] + f[j] * math.sqrt(seg2[j])), np.array([qx[j], qy[j]]), dist if side >= 0 else -dist
