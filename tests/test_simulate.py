@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -206,3 +207,23 @@ def test_public_simulate_is_the_function_even_after_its_module_loads():
     import wheelsim
     import wheelsim.simulation.simulator
     assert wheelsim.simulate is wheelsim.simulation.simulator.simulate
+
+
+def test_write_csv_of_something_else_names_what_it_wanted(tmp_path: Path) -> None:
+    for thing in (None, "run.csv", np.zeros((3, 7))):
+        with pytest.raises(OptionError, match="expected a Trajectory") as caught:
+            write_csv(thing, tmp_path / "x.csv")  # type: ignore[arg-type]
+        assert caught.value.source == "traj"
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_a_wrong_count_of_constant_wheel_speeds_is_not_said_per_row() -> None:
+    from tests.cli_helpers import ROBOTS
+    from wheelsim.model.robotfile import load_robot
+
+    robot = load_robot(ROBOTS / "mecanum.yaml")
+    with pytest.raises(OptionError) as caught:
+        simulate(robot, omega=[1, 1, 1], duration=1, dt=0.1)
+    assert caught.value.message.startswith("expected 4 wheel speeds (one per driven wheel") and "row" not in caught.value.message
+    with pytest.raises(OptionError, match="expected 4 wheel speeds per row"):
+        simulate(robot, omega=np.ones((5, 3)), dt=0.1)

@@ -44,6 +44,9 @@ def write_csv(traj: Trajectory, path: str | os.PathLike[str],
     reference point and cross-track error of ``wheelsim follow`` (names in EXTRA_COLUMNS,
     which :func:`read_csv` accepts and ignores).
     """
+    if not isinstance(traj, Trajectory):
+        raise OptionError(f"expected a Trajectory (from simulate or read_csv), got {type(traj).__name__}",
+                          source="traj")
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
         raise OptionError(f"must be a whole number of rows, at least 1, got {every!r}", source="every")
     target = os.fspath(path)

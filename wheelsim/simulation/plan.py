@@ -79,7 +79,8 @@ def make_plan(inputs: Input, kin: Kinematics, dt: float, steps: int | None, psi0
             raise OptionError(f"wheel speeds of shape {w.shape} are per batch member; simulate a RobotBatch with them",
                               source="omega")
         if w.shape[-1] != n:
-            raise OptionError(f"expected {n} wheel speeds per row (one per driven wheel: {', '.join(kin.wheels)}), "
+            raise OptionError(f"expected {n} wheel speeds{' per row' if w.ndim == 2 else ''} (one per driven wheel: "
+                              f"{', '.join(kin.wheels)}), "
                               f"got {w.shape[-1]}", source="omega")
         steer = _steering(inputs.steer, drive, w)
         if w.ndim == 1:
