@@ -335,3 +335,172 @@ def test_export_replaces_a_symlink_and_cleans_a_killed_runs_temporary(tmp_path: 
     assert sorted(p.name for p in out.iterdir()) == ["params.yaml"], "the killed run's temporary is removed"
     assert [line for line in stdout.splitlines() if line.startswith("wrote:")] == [f"wrote: {target}"
                                                                                     " (replaced the previous file)"]
+
+
+# --------------------------------------------------------------------------------------
+# a set whose renames fail part-way is rolled back (probe, section 3)
+
+def _failing_replace(monkeypatch: pytest.MonkeyPatch, fail_on: str, error: int = 1) -> None:
+    """os.replace (as the output set calls it) fails with ``error`` when it would put ``fail_on`` in place."""
+    import wheelsim.output.outputset as outputset
+
+    real = os.replace
+
+    def replace(src: Any, dst: Any) -> None:
+        if os.path.basename(os.fspath(dst)) == fail_on:
+            raise PermissionError(error, os.strerror(error), os.fspath(dst))
+        real(src, dst)
+
+    monkeypatch.setattr(outputset.os, "replace", replace)
+
+
+@pytest.mark.parametrize("fail_on", ["mecanum.png", "mecanum.gif"])
+def test_a_rename_failing_part_way_restores_the_files_already_replaced(
+        fail_on: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The CSV (and PNG) are in place when the next rename fails: they are put back, and no
+    backup or temporary is left; the error says the previous files are unchanged."""
+    before = _previous_run(tmp_path)
+    (tmp_path / "mecanum.csv").chmod(0o640)
+    targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png", "gif")}
+    _failing_replace(monkeypatch, fail_on)
+    with pytest.raises(OutputError) as caught:
+        with OutputSet(targets) as outs:
+            for key in targets:
+                Path(outs.temp(key)).write_bytes(b"new " + key.encode())
+            outs.commit()
+    assert _snapshot(tmp_path) == before, "the previous set, whole, and nothing else"
+    assert stat.S_IMODE((tmp_path / "mecanum.csv").stat().st_mode) == 0o640, "the previous file itself, not a copy"
+    assert caught.value.source == targets[fail_on.split(".")[1]]
+    assert "Operation not permitted" in str(caught.value)
+    assert "the previous files are as they were" in str(caught.value), str(caught.value)
+    assert not outs.committed and outs.replaced == set()
+
+
+def test_a_new_file_of_a_failed_set_is_removed_where_there_was_none(tmp_path: Path,
+                                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """A first run into a folder: the CSV put in place before the PNG failed is removed again."""
+    targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png")}
+    _failing_replace(monkeypatch, "mecanum.png")
+    with pytest.raises(OutputError, match="the previous files are as they were"):
+        with OutputSet(targets) as outs:
+            for key in targets:
+                Path(outs.temp(key)).write_bytes(b"new")
+            outs.commit()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_symlink_replaced_by_a_failed_set_is_put_back(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    secret = tmp_path / "elsewhere.csv"
+    secret.write_bytes(b"the link's target\n")
+    (tmp_path / "mecanum.csv").symlink_to(secret)
+    (tmp_path / "mecanum.png").write_bytes(b"old png")
+    targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png")}
+    _failing_replace(monkeypatch, "mecanum.png")
+    with pytest.raises(OutputError):
+        with OutputSet(targets) as outs:
+            for key in targets:
+                Path(outs.temp(key)).write_bytes(b"new")
+            outs.commit()
+    assert os.readlink(tmp_path / "mecanum.csv") == str(secret)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere.csv", "mecanum.csv", "mecanum.png"]
+    assert secret.read_bytes() == b"the link's target\n" and (tmp_path / "mecanum.png").read_bytes() == b"old png"
+
+
+def test_a_rollback_that_fails_says_which_files_are_new(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Putting the previous CSV back fails too: the error names the CSV as this run's and
+    where the previous one is kept, instead of claiming the previous set is intact."""
+    import wheelsim.output.outputset as outputset
+
+    before = _previous_run(tmp_path)
+    targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png", "gif")}
+    real = os.replace
+
+    def replace(src: Any, dst: Any) -> None:
+        name = os.path.basename(os.fspath(dst))
+        if name == "mecanum.png" or (name == "mecanum.csv" and ".wheelsim-" in os.fspath(src)
+                                     and os.fspath(src).endswith(".bak")):
+            raise PermissionError(1, os.strerror(1), os.fspath(dst))
+        real(src, dst)
+
+    monkeypatch.setattr(outputset.os, "replace", replace)
+    with pytest.raises(OutputError) as caught:
+        with OutputSet(targets) as outs:
+            for key in targets:
+                Path(outs.temp(key)).write_bytes(b"new " + key.encode())
+            outs.commit()
+    text = str(caught.value)
+    assert "the previous files are as they were" not in text
+    assert f"{targets['csv']} holds this run's file" in text, text
+    kept = [p for p in tmp_path.iterdir() if p.name.startswith(".wheelsim-")]
+    assert len(kept) == 1 and kept[0].read_bytes() == before["mecanum.csv"] and kept[0].name in text
+    assert (tmp_path / "mecanum.csv").read_bytes() == b"new csv"
+    assert (tmp_path / "mecanum.png").read_bytes() == before["mecanum.png"]
+    assert (tmp_path / "mecanum.gif").read_bytes() == before["mecanum.gif"]
+
+
+def test_an_unwritable_png_leaves_the_previous_run_whole(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """The probe's case through the command line: the PNG cannot be replaced (there, chattr +i)."""
+    out = tmp_path / "out"
+    before = _previous_run(out)
+    _failing_replace(monkeypatch, "mecanum.png")
+    code, stdout, err = run_main(["run", MECANUM, "--omega", "1,1,1,1", "--duration", "1", "--max-frames", "3",
+                                  "--out", str(out)], capsys)
+    assert code == 1 and stdout == "" and "Traceback" not in err, err
+    lines = [line for line in err.splitlines() if "note:" not in line]
+    assert len(lines) == 1 and lines[0].startswith(f"wheelsim: error: {out / 'mecanum.png'}: cannot put the file in "
+                                                   "place: Operation not permitted"), err
+    assert lines[0].endswith("the previous files are as they were"), err
+    assert _snapshot(out) == before
+
+
+# --------------------------------------------------------------------------------------
+# a path without an extension, or a device, takes a picture (probe, section 5)
+
+def _png(path: Path) -> bool:
+    return path.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_pictures_to_paths_without_an_extension(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """README: "a path without an extension is taken as it is"."""
+    run = ["run", MECANUM, "--omega", "1,1,1,1", "--duration", "1", "--max-frames", "3"]
+    code, _, err = run_main([*run, "--png", str(tmp_path / "plotfile"), "--gif", str(tmp_path / "anim"),
+                             "--html", str(tmp_path / "page"), "--csv", str(tmp_path / "table")], capsys)
+    assert code == 0, err
+    assert _png(tmp_path / "plotfile") and (tmp_path / "anim").read_bytes().startswith(b"GIF89a")
+    assert (tmp_path / "page").read_text().startswith("<!DOCTYPE html>")
+    assert (tmp_path / "table").read_text().startswith("t,x,y,psi")
+    code, _, err = run_main(["info", MECANUM, "--png", str(tmp_path / "layoutx")], capsys)
+    assert code == 0, err
+    assert _png(tmp_path / "layoutx")
+    code, _, err = run_main(["plot", str(tmp_path / "table"), "--robot", MECANUM, "--png", str(tmp_path / "again"),
+                             "--html", str(tmp_path / "again_page")], capsys)
+    assert code == 0, err
+    assert _png(tmp_path / "again") and (tmp_path / "again_page").read_text().startswith("<!DOCTYPE html>")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["again", "again_page", "anim", "layoutx",
+                                                         "layoutx-limits.png", "page", "plotfile", "table"]
+
+
+def test_pictures_into_a_device_and_a_fifo(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """README: "/dev/null is written into"; a FIFO without an extension gets the PNG's bytes."""
+    run = ["run", MECANUM, "--omega", "1,1,1,1", "--duration", "1", "--max-frames", "3"]
+    # one picture each: /dev/null twice in one set is refused as a clash
+    for pictures in (["--png", "/dev/null", "--no-gif"], ["--gif", "/dev/null", "--no-png"],
+                     ["--html", "/dev/null", "--no-png", "--no-gif"]):
+        code, _, err = run_main([*run, *pictures, "--csv", str(tmp_path / "r.csv")], capsys)
+        assert code == 0, (pictures, err)
+    for command in (["plot", str(tmp_path / "r.csv"), "--png", "/dev/null"],
+                    ["animate", str(tmp_path / "r.csv"), "--gif", "/dev/null", "--max-frames", "3"],
+                    ["info", MECANUM, "--png", "/dev/null"]):
+        code, _, err = run_main([*command, "--robot", MECANUM] if command[0] != "info" else command, capsys)
+        assert code == 0, (command, err)
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()))
+    reader.start()
+    code, _, err = run_main(["info", MECANUM, "--png", str(fifo)], capsys)
+    reader.join(10)
+    assert code == 0, err
+    assert got and got[0].startswith(b"\x89PNG\r\n\x1a\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe", "pipe-limits.png", "r.csv"]

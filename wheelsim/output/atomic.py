@@ -3,7 +3,10 @@
 A write stopped half-way (an error, SIGINT, SIGTERM, SIGHUP) leaves neither a partial file
 nor a temporary one, and an existing file is only ever replaced by a complete one. The
 temporary file is named ``.wheelsim-<pid>-<token>.tmp`` so that one left by a killed
-process can be recognised and removed later (:func:`wheelsim.output.outputset.clean_stale`).
+process can be recognised and removed later (:func:`wheelsim.output.outputset.clean_stale`);
+an output set's temporaries end in their target's extension instead (``.tmp.png``, or
+``-tmp``, no extension at all, for a target without one), and the previous files it keeps
+while its set is renamed into place in ``.bak``.
 Several files that must change together go through :class:`~wheelsim.output.outputset.OutputSet`.
 """
 
@@ -20,14 +23,29 @@ from typing import IO, Any
 from ..errors import OutputError
 
 TEMP_PREFIX = ".wheelsim-"
-TEMP_NAME = re.compile(r"^\.wheelsim-(\d+)-[A-Za-z0-9_]+\.tmp(?:\.[A-Za-z0-9_]+)?$")
-"""The name of every temporary file wheelsim writes; group 1 is the pid of its writer."""
+TEMP_NAME = re.compile(r"^\.wheelsim-(\d+)-[A-Za-z0-9_]+(?:\.tmp(?:\.[A-Za-z0-9_]+)?|-tmp|\.bak)$")
+"""The name of every temporary or backup file wheelsim writes; group 1 is the pid of its writer."""
 
 
-def temp_name(pid: int | None = None, ext: str = "") -> str:
-    """A fresh temporary file name (no folder): ``.wheelsim-<pid>-<token>.tmp``, plus ``.ext`` if given."""
+def temp_name(pid: int | None = None, ext: str | None = None) -> str:
+    """A fresh temporary file name (no folder) for process ``pid`` (default: this one).
+
+    ``ext=None``: ``.wheelsim-<pid>-<token>.tmp``. Otherwise the name ends in exactly that
+    extension, so a writer that checks its path's extension accepts it as it would the
+    target: ``.wheelsim-<pid>-<token>.tmp.png`` for ``"png"``, and for ``""`` (a target with
+    no extension) ``.wheelsim-<pid>-<token>-tmp``, which has none.
+    """
     pid = os.getpid() if pid is None else pid
-    return f"{TEMP_PREFIX}{pid}-{secrets.token_hex(6)}.tmp" + (f".{ext}" if ext else "")
+    stem = f"{TEMP_PREFIX}{pid}-{secrets.token_hex(6)}"
+    if ext is None:
+        return f"{stem}.tmp"
+    return f"{stem}.tmp.{ext}" if ext else f"{stem}-tmp"
+
+
+def backup_name(pid: int | None = None) -> str:
+    """A fresh name (no folder) for a previous file kept while a set replaces it: ``.wheelsim-<pid>-<token>.bak``."""
+    pid = os.getpid() if pid is None else pid
+    return f"{TEMP_PREFIX}{pid}-{secrets.token_hex(6)}.bak"
 
 
 def prepare_dir(path: str) -> None:
