@@ -165,9 +165,10 @@ def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
         error: WheelsimError | None = None
         crash: str | None = None
         try:
-            for write, path in writers:
+            for k, (write, path) in enumerate(writers):
+                if k:
+                    gc.collect()  # the last picture's figure (a cycle), before this one is drawn
                 write(path)
-                gc.collect()  # this picture's figure (a cycle), before the next is drawn
         except WheelsimError as exc:
             error = exc
         except Exception:  # noqa: BLE001  (reported to the parent as a traceback, never swallowed)
