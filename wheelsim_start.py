@@ -12,8 +12,14 @@ import os
 import signal
 import sys
 
+_STOPPING: list[int] = []
+"""The signal being reported (empty until one comes)."""
+
 
 def _stop(signum: int, frame: object) -> None:
+    if _STOPPING:  # a second signal while the first is reported: one message, the first's exit code
+        return
+    _STOPPING.append(signum)
     raise KeyboardInterrupt(signum)
 
 
@@ -28,12 +34,15 @@ def main() -> None:
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     try:
         from wheelsim.cli import main as cli_main
+
+        cli_main()  # installs its own handlers first thing; a KeyboardInterrupt here is from ours, before that
     except KeyboardInterrupt as exc:
         signum = exc.args[0] if exc.args and isinstance(exc.args[0], int) else int(signal.SIGINT)
+        # the interpreter's shutdown restores the default actions: a signal then would kill us
+        signal.pthread_sigmask(signal.SIG_BLOCK, (signal.SIGINT, signal.SIGTERM, signal.SIGHUP))
         try:
             sys.stderr.write(f"wheelsim: interrupted ({signal.Signals(signum).name}) while starting; "
                              "nothing was written\n")
         except OSError:
             pass
         sys.exit(128 + signum)
-    cli_main()

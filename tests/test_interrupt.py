@@ -10,11 +10,13 @@ holds exactly what it held before, byte for byte. Unit tests interrupt
 from __future__ import annotations
 
 import errno
+import fcntl
 import os
 import signal
 import stat
 import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -233,3 +235,98 @@ def test_atomic_file_does_not_widen_a_replaced_files_mode(tmp_path: Path) -> Non
     with atomic_file(str(target), "w") as f:
         f.write("new\n")
     assert stat.S_IMODE(target.stat().st_mode) == 0o600
+
+
+# -------------------------------------------------------------------------------------
+# signals while a set is put in place (probe, section 2)
+
+def _waiting_for_a_lock(pid: int) -> bool:
+    """Whether process ``pid`` is blocked in flock (Linux lists waiters in /proc/locks as ``->``)."""
+    with open("/proc/locks") as locks:
+        return any(line.split()[1] == "->" and line.split()[5] == str(pid) for line in locks
+                   if len(line.split()) > 5)
+
+
+@pytest.mark.parametrize("second", [None, signal.SIGTERM], ids=["SIGINT", "SIGINT-then-SIGTERM"])
+def test_a_run_waiting_for_the_folders_lock_can_be_interrupted(second: int | None, tmp_path: Path) -> None:
+    """Another run holds the folder's lock: SIGINT ends the waiting run at once (not when the
+    lock is freed), with the previous files unchanged and saying so; a SIGTERM right after it
+    changes neither the message nor the exit code, and prints no traceback."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "mecanum.csv").write_bytes(BEFORE)
+    before = _snapshot(out)
+    fd = os.open(out, os.O_RDONLY | os.O_DIRECTORY)
+    fcntl.flock(fd, fcntl.LOCK_EX)  # another run committing into the same folder
+    proc = subprocess.Popen([str(SCRIPT), "run", MECANUM, "--omega", "1,1,1,1", "--duration", "1", "--out", str(out),
+                             "--no-gif"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint)
+    try:
+        deadline = time.monotonic() + 60
+        while not _waiting_for_a_lock(proc.pid):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, "the run never waited for the lock"
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGINT)
+        if second is not None:
+            time.sleep(0.05)
+            proc.send_signal(second)
+        out_text, err = proc.communicate(timeout=5)  # the lock is still held: only an interruptible wait ends
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+        os.close(fd)
+    assert proc.returncode == 130, err
+    assert err.splitlines() == ["wheelsim: interrupted (SIGINT); nothing was written, the previous files are unchanged"]
+    assert "wrote:" not in out_text
+    assert _snapshot(out) == before
+
+
+def _signals_at_the_first_rename(monkeypatch: pytest.MonkeyPatch, target: Path, *signals: int) -> None:
+    """When the set renames ``target`` into place, send this thread ``signals`` (held back there)."""
+    import threading
+
+    import wheelsim.output.outputset as outputset
+
+    real = os.replace
+
+    def replace(src: str, dst: str) -> None:
+        if os.fspath(dst) == str(target):
+            for sig in signals:
+                signal.pthread_kill(threading.get_ident(), sig)
+        real(src, dst)
+
+    monkeypatch.setattr(outputset.os, "replace", replace)
+
+
+@pytest.fixture
+def own_handlers() -> Iterator[None]:
+    """main() installs its handlers in this process: put pytest's back afterwards."""
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    yield
+    for sig, handler in saved.items():
+        signal.signal(sig, handler)
+
+
+@pytest.mark.parametrize("signals", [(signal.SIGINT,), (signal.SIGTERM,), (signal.SIGINT, signal.SIGTERM)],
+                         ids=["SIGINT", "SIGTERM", "SIGINT-and-SIGTERM"])
+def test_a_signal_during_the_renames_reports_the_files_written(
+        signals: tuple[int, ...], tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch, own_handlers: None) -> None:
+    """Held back until the whole set is in place, the signal then ends the run: it says which
+    files it wrote (not "nothing was written"), exits 128 + the first signal, one line, no traceback."""
+    from tests.cli_helpers import run_main
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "mecanum.csv").write_bytes(BEFORE)
+    _signals_at_the_first_rename(monkeypatch, out / "mecanum.csv", *signals)
+    code, stdout, err = run_main(["run", MECANUM, "--omega", "1,1,1,1", "--duration", "1", "--out", str(out),
+                                  "--no-gif"], capsys)
+    name = signal.Signals(signals[0]).name
+    assert code == 128 + signals[0], err
+    assert err.splitlines() == [f"wheelsim: interrupted ({name}) after writing {out / 'mecanum.csv'}, "
+                                f"{out / 'mecanum.png'}"], err
+    assert (out / "mecanum.csv").read_bytes() != BEFORE and (out / "mecanum.png").exists()
+    assert sorted(p.name for p in out.iterdir()) == ["mecanum.csv", "mecanum.png"]

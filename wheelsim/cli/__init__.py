@@ -115,8 +115,17 @@ class Interrupted(BaseException):
         self.signum = signum
 
 
+_STOPPING: list[int] = []
+"""The signal being reported, or 0 once the command's outcome is decided (empty while it runs)."""
+
+
 def _interrupted(signum: int, frame: object) -> None:
     # Unwinding removes every temporary file (atomic_file, OutputSet); main() then says so.
+    if _STOPPING:
+        # a second signal while the first unwinds (or after the outcome is settled): raising
+        # again would abandon the clean-up half-way and end in a traceback; the first is reported
+        return
+    _STOPPING.append(signum)
     raise Interrupted(signum)
 
 
@@ -127,28 +136,60 @@ def _say(text: str) -> None:
         pass
 
 
+def _written() -> list[str]:
+    """What this command put in place: every output set's committed paths, and what the
+    commands recorded themselves, once each in order."""
+    outputset = sys.modules.get("wheelsim.output.outputset")  # not loaded: no set was committed
+    committed: list[str] = outputset.COMMITTED if outputset is not None else []
+    return list(dict.fromkeys([*committed, *common.WRITTEN]))
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``wheelsim`` script and ``python -m wheelsim``.
 
     A WheelsimError is printed as one line, exit 1; usage errors are typer's (exit 2);
     SIGINT, SIGTERM and SIGHUP say on stderr what was and was not written and exit
-    128 + the signal's number (130, 143, 129).
+    128 + the signal's number (130, 143, 129). A signal that comes while another is being
+    reported, or after the outcome is settled, is ignored: one message, the first one's
+    exit code. With ``argv`` None (this process is the command) the three signals are
+    blocked once the outcome is settled, because the interpreter's shutdown puts their
+    default actions back and one arriving then would kill the process, its exit code lost.
     """
+    _STOPPING.clear()
     for sig in INTERRUPTS:
         signal.signal(sig, _interrupted)
     common.WRITTEN.clear()
+    outputset = sys.modules.get("wheelsim.output.outputset")
+    if outputset is not None:  # an earlier command in this process (a test, a caller of main)
+        outputset.COMMITTED.clear()
     common.QUIET[0] = False
+    code: str | int | None = 0
     try:
-        register(sys.argv[1:] if argv is None else argv)
-        app(args=argv, prog_name="wheelsim")
-    except WheelsimError as exc:
-        print(f"wheelsim: error: {in_cli_words(exc)}", file=sys.stderr)
-        sys.exit(1)
+        try:
+            register(sys.argv[1:] if argv is None else argv)
+            app(args=argv, prog_name="wheelsim")
+        except SystemExit as exc:  # how click ends every command, successful or not
+            code = exc.code
+        except WheelsimError as exc:
+            print(f"wheelsim: error: {in_cli_words(exc)}", file=sys.stderr)
+            code = 1
+        _settled(argv)
     except (Interrupted, KeyboardInterrupt) as exc:
-        signum = exc.signum if isinstance(exc, Interrupted) else signal.SIGINT
+        signum = exc.signum if isinstance(exc, Interrupted) else signal.SIGINT  # a KeyboardInterrupt of our own
+        _settled(argv)
         name = signal.Signals(signum).name
-        if common.WRITTEN:
-            _say(f"wheelsim: interrupted ({name}) after writing {', '.join(common.WRITTEN)}")
+        written = _written()
+        if written:
+            _say(f"wheelsim: interrupted ({name}) after writing {', '.join(written)}")
         else:
             _say(f"wheelsim: interrupted ({name}); nothing was written, the previous files are unchanged")
-        sys.exit(128 + signum)
+        code = 128 + signum
+    sys.exit(code)
+
+
+def _settled(argv: list[str] | None) -> None:
+    """The outcome is decided: later signals are ignored (or, in the command's own process, blocked)."""
+    if not _STOPPING:
+        _STOPPING.append(0)
+    if argv is None:
+        signal.pthread_sigmask(signal.SIG_BLOCK, INTERRUPTS)
