@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gc
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -203,3 +204,48 @@ def test_run_draws_beside_the_csv_and_the_files_are_the_sequential_ones(tmp_path
     assert (tmp_path / "both" / "mecanum.csv").read_bytes() == (tmp_path / "table" / "mecanum.csv").read_bytes()
     notes = [line for line in both.stderr.splitlines() if "note:" in line]
     assert notes and notes == [line for line in pictures.stderr.splitlines() if "note:" in line]
+
+
+ORPHAN = """
+import time
+from wheelsim.cli.background import Background
+
+def _sleepy(path):
+    time.sleep(30)
+
+child = Background([(_sleepy, "unused")])
+print(child.pid, flush=True)
+time.sleep(30)
+"""
+
+
+def _ended(pid: int) -> bool:
+    """Whether process ``pid`` is gone or a zombie (dead, not yet reaped by its new parent)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+    except FileNotFoundError:
+        return True
+
+
+def test_the_picture_process_ends_with_a_killed_parent() -> None:
+    """SIGKILL of the run (no handler runs, nothing stops the child): the kernel ends its
+    picture process too, at once, instead of leaving it drawing with parent pid 1."""
+    parent = subprocess.Popen([sys.executable, "-c", ORPHAN], cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    assert parent.stdout is not None
+    pid = int(parent.stdout.readline())
+    try:
+        assert not _ended(pid), "the child should be drawing (sleeping) now"
+        parent.kill()
+        parent.wait(10)
+        deadline = time.monotonic() + 3
+        while not _ended(pid) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert _ended(pid), "the picture process outlived its SIGKILLed parent"
+    finally:
+        parent.stdout.close()
+        if parent.poll() is None:
+            parent.kill()
+            parent.wait()
+        if not _ended(pid):
+            os.kill(pid, signal.SIGKILL)

@@ -63,6 +63,7 @@ class Background:
         sys.stdout.flush()
         sys.stderr.flush()
         read, write = os.pipe()
+        parent = os.getpid()
         _malloc("malloc_trim", 0)  # free heap pages shared by the fork would be copied to be reused
         gc.freeze()
         try:
@@ -74,7 +75,7 @@ class Background:
             raise
         if pid == 0:  # the child: never returns
             os.close(read)
-            _child(writers, write)
+            _child(writers, write, parent)
         os.close(write)
         _malloc("mallopt", M_MMAP_THRESHOLD, CSV_MMAP_THRESHOLD)
         self.pid, self._read, self._done = pid, read, False
@@ -154,9 +155,35 @@ def _stopped(signum: int, frame: object) -> None:
     raise _Stopped(signum)
 
 
-def _child(writers: Sequence[tuple[Writer, str]], fd: int) -> None:
+PR_SET_PDEATHSIG = 1
+"""Linux ``prctl`` option: the signal this process gets when the thread that forked it ends (linux/prctl.h)."""
+
+
+def _die_with(parent: int) -> None:
+    """Have the kernel SIGKILL this child when ``parent`` ends, however it ends (Linux only).
+
+    A parent stopped by SIGINT or SIGTERM stops its child itself (:meth:`Background.stop`);
+    a SIGKILLed one cannot, and the child would draw on for seconds with parent pid 1, its
+    files never to be committed. Elsewhere (no ``prctl``) nothing is done. The parent forks
+    only when it runs a single thread (:func:`can_fork`), and the signal follows the thread.
+    """
+    import ctypes  # loaded already: the parent called _malloc before forking
+
+    try:
+        libc = ctypes.CDLL(None)
+    except OSError:  # pragma: no cover - dlopen(NULL) fails on no POSIX system that forks
+        return
+    prctl = getattr(libc, "prctl", None)
+    if prctl is None or prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) != 0:
+        return
+    if os.getppid() != parent:  # the parent ended before prctl took effect: no signal will come
+        os._exit(1)
+
+
+def _child(writers: Sequence[tuple[Writer, str]], fd: int, parent: int) -> None:
     status = 0
     try:
+        _die_with(parent)
         _malloc("mallopt", M_MMAP_THRESHOLD, PICTURE_MMAP_THRESHOLD)
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, _stopped)  # the parent reports the interruption; the child unwinds and ends
