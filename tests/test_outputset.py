@@ -341,25 +341,51 @@ def test_export_replaces_a_symlink_and_cleans_a_killed_runs_temporary(tmp_path: 
 # a set whose renames fail part-way is rolled back (probe, section 3)
 
 def _failing_replace(monkeypatch: pytest.MonkeyPatch, fail_on: str, error: int = 1) -> None:
-    """os.replace (as the output set calls it) fails with ``error`` when it would put ``fail_on`` in place."""
+    """os.replace (as the output set calls it) fails with ``error`` when it would put the new
+    ``fail_on`` in place (putting a backup back works)."""
     import wheelsim.output.outputset as outputset
 
     real = os.replace
 
     def replace(src: Any, dst: Any) -> None:
-        if os.path.basename(os.fspath(dst)) == fail_on:
+        if os.path.basename(os.fspath(dst)) == fail_on and not os.fspath(src).endswith(".bak"):
             raise PermissionError(error, os.strerror(error), os.fspath(dst))
         real(src, dst)
 
     monkeypatch.setattr(outputset.os, "replace", replace)
 
 
+def _no_hard_links(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A file system without hard links (FAT, some network ones): the set moves files aside instead."""
+    import wheelsim.output.outputset as outputset
+
+    def link(src: str, dst: str, **options: Any) -> None:
+        raise PermissionError(1, os.strerror(1), src)
+
+    monkeypatch.setattr(outputset.os, "link", link)
+
+
+def test_a_set_replaces_files_where_there_are_no_hard_links(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    _previous_run(tmp_path)
+    _no_hard_links(monkeypatch)
+    targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png", "gif")}
+    with OutputSet(targets) as outs:
+        for key in targets:
+            Path(outs.temp(key)).write_bytes(b"new " + key.encode())
+        outs.commit()
+    assert _snapshot(tmp_path) == {f"mecanum.{k}": b"new " + k.encode() for k in targets}
+    assert outs.replaced == set(targets.values())
+
+
+@pytest.mark.parametrize("links", [True, False], ids=["hard-links", "no-hard-links"])
 @pytest.mark.parametrize("fail_on", ["mecanum.png", "mecanum.gif"])
 def test_a_rename_failing_part_way_restores_the_files_already_replaced(
-        fail_on: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+        fail_on: str, links: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The CSV (and PNG) are in place when the next rename fails: they are put back, and no
     backup or temporary is left; the error says the previous files are unchanged."""
     before = _previous_run(tmp_path)
+    if not links:
+        _no_hard_links(monkeypatch)
     (tmp_path / "mecanum.csv").chmod(0o640)
     targets = {k: str(tmp_path / f"mecanum.{k}") for k in ("csv", "png", "gif")}
     _failing_replace(monkeypatch, fail_on)

@@ -311,7 +311,7 @@ def _backup(target: str) -> str | None:
     backup = os.path.join(os.path.dirname(os.path.abspath(target)), backup_name())
     try:
         os.link(target, backup, follow_symlinks=False)
-    except OSError:
+    except (OSError, NotImplementedError):  # NotImplementedError: no linkat, so no linking a symlink itself
         os.rename(target, backup)
     return backup
 
