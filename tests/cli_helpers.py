@@ -40,13 +40,17 @@ def run_main(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, 
     Exceptions other than SystemExit propagate (a traceback fails the test that sees it)."""
     from wheelsim.cli import main
 
-    before = signal.getsignal(signal.SIGTERM)
+    # main() installs its own handlers, which ignore signals once it has finished: put the
+    # test session's back, or a Ctrl-C of pytest would be ignored after the first such test
+    caught = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    before = {sig: signal.getsignal(sig) for sig in caught}
     code: Any = 0
     try:
         main(args)
     except SystemExit as exc:
         code = exc.code
     finally:
-        signal.signal(signal.SIGTERM, before)  # main() installs its own SIGTERM handler
+        for sig, handler in before.items():
+            signal.signal(sig, handler)
     out, err = capsys.readouterr()
     return int(code or 0), out, err

@@ -330,3 +330,12 @@ def test_a_signal_during_the_renames_reports_the_files_written(
                                 f"{out / 'mecanum.png'}"], err
     assert (out / "mecanum.csv").read_bytes() != BEFORE and (out / "mecanum.png").exists()
     assert sorted(p.name for p in out.iterdir()) == ["mecanum.csv", "mecanum.png"]
+
+
+def test_in_process_runs_give_the_test_session_its_signal_handlers_back(capsys: pytest.CaptureFixture[str]) -> None:
+    """main() leaves handlers that ignore late signals; run_main puts pytest's back (Ctrl-C works)."""
+    from tests.cli_helpers import run_main
+
+    before = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    assert run_main(["schema"], capsys)[0] == 0
+    assert {sig: signal.getsignal(sig) for sig in before} == before
