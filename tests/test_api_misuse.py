@@ -8,6 +8,7 @@ import pytest
 
 import wheelsim
 from wheelsim import Kinematics, WheelsimError, simulate
+from wheelsim.odometry.study import drift
 from wheelsim.simulation.integrate import integrate
 
 R = wheelsim.parse_robot("""\
@@ -19,6 +20,8 @@ wheels:
   - {name: d, a: 0.3, dx: 0.3,  dy: -0.2, phi: -45}
 """)
 CAR = wheelsim.load_robot("robots/car.yaml")
+DIFF = wheelsim.load_robot("robots/differential.yaml")
+ERRORS = "errors/differential_radius.yaml"
 ONES = [1.0, 1.0, 1.0, 1.0]
 
 CASES = [
@@ -69,6 +72,11 @@ CASES = [
     ("integrate bad method", lambda: integrate(np.zeros((3, 3)), 0.1, method="x"), "method"),
     ("batch of non-robots", lambda: wheelsim.RobotBatch.stack([1, 2]), "robots"),
     ("batch of nothing", lambda: wheelsim.RobotBatch.stack([]), "robots"),
+    ("perturb negative seed", lambda: wheelsim.perturb(DIFF, ERRORS, 10, -1), "seed"),
+    ("perturb seed 2**70", lambda: wheelsim.perturb(DIFF, ERRORS, 10, 2**70), "seed"),
+    ("perturb float seed", lambda: wheelsim.perturb(DIFF, ERRORS, 10, 1.5), "seed"),
+    ("perturb boolean seed", lambda: wheelsim.perturb(DIFF, ERRORS, 10, True), "seed"),
+    ("drift negative seed", lambda: drift(DIFF, ERRORS, omega=[1, 1], duration=0.1, runs=2, seed=-1), "seed"),
 ]
 
 

@@ -1031,3 +1031,37 @@ def test_every_png_axis_label_is_inside_the_picture(size: tuple[int, int]) -> No
     for text in labels:
         box = text.get_window_extent(renderer)
         assert 0 <= box.x0 and box.x1 <= size[0] and 0 <= box.y0 and box.y1 <= size[1], (text.get_text(), box, size)
+
+
+MIXED = """
+name: mixed
+wheels:
+  - {name: l, a: 1e-6, dx: 0, dy: 10000}
+  - {name: r, a: 10000, dx: 0, dy: -1e-6}
+"""
+
+
+def test_a_robot_with_1_um_and_10_km_wheels_draws(tmp_path) -> None:
+    """Both ends of the documented 1 um..10 km range in one robot: enlarging the tiny wheel to be
+    seen would draw the big one 1e10 times larger, and the labels beside it overflowed FreeType."""
+    from wheelsim import simulate
+    from wheelsim.pictures.plot import write_layout_png
+
+    robot = parse_robot(MIXED)
+    traj = simulate(robot, omega=[1.0, 2.0], duration=1.0, dt=0.5)
+    write_png(traj, robot, tmp_path / "a.png", size=(640, 320))
+    write_gif(traj, robot, tmp_path / "a.gif", size=SMALL)
+    write_layout_png(robot, tmp_path / "l.png", size=(320, 320))
+    assert Image.open(tmp_path / "a.png").size == (640, 320)
+    assert Image.open(tmp_path / "l.png").size == (320, 320)
+
+
+def test_enlargement_shows_small_wheels_but_keeps_big_ones_inside_the_view() -> None:
+    fp = draw.footprint(parse_robot(MIXED))
+    # 40 km over 400 px: the 2 um wheel is 2e-8 px, the 20 km one 200 px
+    factor = draw.enlargement(fp, 100.0, 400.0, 7.0)
+    assert factor == 1.0  # 200 px is already past a quarter of the view: no room to enlarge
+    fp_small = draw.footprint(parse_robot(MECANUM))  # 0.6 m wheels at 1 m/px: 0.6 px, to 7 px
+    assert draw.enlargement(fp_small, 1.0, 400.0, 7.0) == pytest.approx(7.0 / 0.6)
+    # capped: the largest wheel (also the smallest here) ends at 0.25 * 20 px = 5 px
+    assert draw.enlargement(fp_small, 1.0, 20.0, 7.0) == pytest.approx(5.0 / 0.6)

@@ -8,6 +8,15 @@ command line can print it as one line, ``file:line: field: message (hint)``, and
 from __future__ import annotations
 
 
+def shown(value: object, limit: int = 40) -> str:
+    """``repr(value)`` for a message, cut to about ``limit`` characters with its full length said,
+    so that a megabyte-long name or a 300-digit number still makes a one-line error."""
+    text = repr(value)
+    if len(text) <= limit:
+        return text
+    return f"{text[:max(limit - 20, 8)]}... ({len(text):,} characters)"
+
+
 class WheelsimError(Exception):
     """Base of every error wheelsim raises on purpose.
 

@@ -187,3 +187,9 @@
 - {id: calibrate-log-is-a-fifo, args: [calibrate, "{robots}/differential.yaml", --log, "{tmp}/fifo"], code: 1, expect: ["fifo", "not a regular file"], make: fifo, subprocess: true}
 - {id: import-urdf-is-a-fifo, args: [import, "{tmp}/fifo", --out, "{out}/r.yaml"], code: 1, expect: ["fifo", "not a regular file", "URDF"], make: fifo, subprocess: true}
 - {id: omega-overflows-heading, args: [run, "{bad}/valid/no_limits_mecanum.yaml", --omega, "1e308,1,1,1", --out, "{out}"], code: 1, expect: ["--omega", "overflow"]}
+
+# ---- seeds and extreme robots (probe of 06:45, section 4) --------------------------------
+- {id: drift-seed-negative, args: [drift, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --omega, "1,1", --runs, "50", --seed, "-5", --out, "{out}"], code: 1, expect: ["seed", "-5 is outside 0..9223372036854775807"]}
+- {id: drift-seed-huge, args: [drift, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --omega, "1,1", --runs, "50", --seed, "99999999999999999999999999", --out, "{out}"], code: 1, expect: ["seed", "is outside 0..9223372036854775807"]}
+- {id: umbmark-seed-negative, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --seed, "-1"], code: 1, expect: ["seed", "-1 is outside 0..9223372036854775807"]}
+- {id: umbmark-seed-2-to-63, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --seed, "9223372036854775808"], code: 1, expect: ["seed", "is outside"]}

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import ErrorFileError, OptionError
+from ..errors import ErrorFileError, OptionError, shown
 from ..model.robot import Robot
 from .errorfile import PARAMETERS, ErrorModel, Tolerances, load_errors
 
@@ -25,6 +25,23 @@ BLOCK = 1000
 PARAMS, SLIP, ENCODERS = 0, 1, 2
 """Stream numbers within a block."""
 MAX_RUNS = 10_000_000
+MAX_SEED = (1 << 63) - 1
+"""The largest seed: an error file's seed is an int64, and so is the API's and the CLI's."""
+
+
+def check_seed(seed: object) -> int:
+    """A study's seed as an int, refused (OptionError naming ``seed``) unless a whole number 0..MAX_SEED.
+
+    numpy's SeedSequence takes any non-negative int, but an error file's seed is bounded the
+    same way, so a seed written to a summary can always be written back into an error file.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise OptionError(f"expected a whole number, got {type(seed).__name__} {shown(seed)}", source="seed",
+                          hint=f"a seed is a whole number from 0 to {MAX_SEED}")
+    if not 0 <= seed <= MAX_SEED:
+        raise OptionError(f"{shown(seed)} is outside 0..{MAX_SEED}", source="seed",
+                          hint="a seed is a whole number, not negative, that fits in 64 bits")
+    return int(seed)
 
 
 def generator(seed: int, block: int, stream: int) -> np.random.Generator:
@@ -79,6 +96,6 @@ def perturb(robot: Robot, errors: ErrorModel | Tolerances | str | os.PathLike[st
     from ..model.batch import RobotBatch
 
     tol, file_seed = resolve_errors(robot, errors)
-    seed = file_seed if seed is None else seed
+    seed = file_seed if seed is None else check_seed(seed)
     values = np.concatenate([draw_block(robot, tol, seed, b, size) for b, size in enumerate(block_sizes(runs))])
     return RobotBatch.of(robot, size=runs, **{p: values[:, i] for i, p in enumerate(PARAMETERS)})

@@ -18,7 +18,7 @@ from ..model.robot import Robot
 from .distribute import run_study
 from .drift import Moments, Study, ellipse_95
 from .errorfile import ErrorModel, Tolerances
-from .perturb import check_runs, resolve_errors
+from .perturb import check_runs, check_seed, resolve_errors
 from .propagate import predicted_covariance
 
 
@@ -97,7 +97,7 @@ def drift(robot: Robot, errors: ErrorModel | Tolerances | str | os.PathLike[str]
     if runs < 2:
         raise OptionError("a covariance needs at least 2 runs", source="runs")
     tol, file_seed = resolve_errors(robot, errors)
-    seed = file_seed if seed is None else int(seed)
+    seed = file_seed if seed is None else check_seed(seed)
     dphi, t = wheel_steps(robot, omega, twist, schedule, duration, dt, initial)
     eta0 = np.asarray(initial, float)
     study = Study(robot, tol, seed, dphi, float(dt), eta0)

@@ -31,7 +31,7 @@ from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
 from .drift import Study, drive_runs
 from .errorfile import Tolerances
-from .perturb import ENCODERS, SLIP, draw_block, generator
+from .perturb import ENCODERS, SLIP, check_seed, draw_block, generator
 
 RUNS = 5
 """Runs each way (Borenstein and Feng's protocol)."""
@@ -108,6 +108,7 @@ def umbmark(robot: Robot, tol: Tolerances, seed: int, side: float = 4.0, runs: i
     """Run the bidirectional square test on the error file's first true robot."""
     if isinstance(runs, bool) or not 1 <= runs <= 1000:
         raise OptionError(f"runs each way must be from 1 to 1000, got {runs!r}", source="runs")
+    seed = check_seed(seed)
     params = np.repeat(draw_block(robot, tol, seed, 0, 1), runs, axis=0)  # one robot, driven again and again
     errors = []
     for stream, direction in ((0, -1), (1, +1)):

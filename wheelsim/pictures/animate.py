@@ -369,8 +369,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     clock_px = font.getlength(widest) + 6 * scale + 3
     bg, pix, scale, mpp, trail_rows, trail_breaks = _background(traj, robot, fp, angles_at(ext_rows), ext_rows,
                                                                 size, reference, clock_px)
-    small = draw.wheel_pixels(fp, mpp)
-    factor = plot.MIN_WHEEL_PX / small if small < plot.MIN_WHEEL_PX else 1.0
+    factor = draw.enlargement(fp, mpp, min(size), plot.MIN_WHEEL_PX)
     fpd = draw.enlarged(fp, factor)
 
     # Everything that moves, for every frame at once, already in pixels: (F, ...) arrays.

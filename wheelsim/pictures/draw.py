@@ -202,6 +202,24 @@ def enlarged(fp: Footprint, factor: float) -> Footprint:
     return replace(fp, half=fp.half * factor, offset=fp.offset * factor, stripes=fp.stripes * factor)
 
 
+def enlargement(fp: Footprint, metres_per_pixel: float, view_px: float, minimum_px: float) -> float:
+    """The factor (>= 1) that draws the smallest wheel at least ``minimum_px`` long, capped so that
+    the largest wheel is drawn no longer than a quarter of the view (``view_px``, its smaller side).
+
+    Without the cap, a robot whose wheels differ by orders of magnitude (a 1 um wheel beside a
+    10 km one) would have its big wheels drawn 1e10 times larger, far outside the picture, where
+    the labels placed beside them overflow the font rasteriser. With it, such a small wheel is
+    just drawn as small as it is.
+    """
+    if not fp.n:
+        return 1.0
+    small = wheel_pixels(fp, metres_per_pixel)
+    if small >= minimum_px:
+        return 1.0
+    large = float(np.max(2 * fp.half[:, 0])) / metres_per_pixel
+    return max(1.0, min(minimum_px / small, 0.25 * view_px / large))
+
+
 def wheel_pixels(fp: Footprint, metres_per_pixel: float) -> float:
     """Length in pixels of the smallest wheel (2a) at that scale."""
     return float(np.min(2 * fp.half[:, 0])) / metres_per_pixel if fp.n else float("inf")

@@ -483,8 +483,7 @@ def _figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int], theta: np
     box = include_path(draw.extent(fp, traj.pose[ext_rows], ext_angles), path)
     limits = draw.equal_limits(box, aspect, minimum=4 * fp.size / 3)
     mpp = (limits[1] - limits[0]) / path_box[2]  # metres per pixel
-    small = draw.wheel_pixels(fp, mpp)
-    factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
+    factor = draw.enlargement(fp, mpp, min(path_box[2], path_box[3]), MIN_WHEEL_PX)
     fp_draw = draw.enlarged(fp, factor)
     rows, breaks = path_rows(traj, limits, (path_box[2], path_box[3]))
     path_axes(ax, traj, limits, fontsize=fs, rows=rows, lw=lw, breaks=breaks)
@@ -822,8 +821,7 @@ def figure_layout(robot: Robot, size: tuple[int, int] = (640, 640)) -> Any:
     ax.grid(True, color=C.mpl(C.GRID), linewidth=0.8 * lw)
     ax.set_axisbelow(True)
     mpp = (limits[1] - limits[0]) / (pos.width * size[0])
-    small = draw.wheel_pixels(fp, mpp)
-    factor = MIN_WHEEL_PX / small if small < MIN_WHEEL_PX else 1.0
+    factor = draw.enlargement(fp, mpp, min(pos.width * size[0], pos.height * size[1]), MIN_WHEEL_PX)
     fpd = draw.enlarged(fp, factor)
     polys = draw.wheel_polygons(fpd)
     ax.add_collection(PolyCollection([fp.body], facecolors=[C.mpl(C.BODY_FILL)], edgecolors=[C.mpl(C.BODY_EDGE)],
