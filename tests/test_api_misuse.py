@@ -3,12 +3,16 @@ name like --dt, never a raw numpy ValueError/TypeError/AttributeError)."""
 
 from __future__ import annotations
 
+import os
+import tempfile
+
 import numpy as np
 import pytest
 
 import wheelsim
 from wheelsim import Kinematics, WheelsimError, simulate
 from wheelsim.odometry.study import drift
+from wheelsim.pictures.plot import write_layout_png
 from wheelsim.simulation.integrate import integrate
 
 R = wheelsim.parse_robot("""\
@@ -23,6 +27,8 @@ CAR = wheelsim.load_robot("robots/car.yaml")
 DIFF = wheelsim.load_robot("robots/differential.yaml")
 ERRORS = "errors/differential_radius.yaml"
 ONES = [1.0, 1.0, 1.0, 1.0]
+RUN = simulate(R, omega=ONES, duration=1.0, dt=0.5)
+PNG, GIF, HTML = (os.path.join(tempfile.gettempdir(), f"wheelsim-misuse.{ext}") for ext in ("png", "gif", "html"))
 
 CASES = [
     ("ragged omega", lambda: simulate(R, omega=[[1, 1, 1, 1], [1, 1]]), "omega"),
@@ -72,6 +78,40 @@ CASES = [
     ("integrate bad method", lambda: integrate(np.zeros((3, 3)), 0.1, method="x"), "method"),
     ("batch of non-robots", lambda: wheelsim.RobotBatch.stack([1, 2]), "robots"),
     ("batch of nothing", lambda: wheelsim.RobotBatch.stack([]), "robots"),
+    ("duration 10**400", lambda: simulate(R, omega=ONES, duration=10**400), "duration"),
+    ("dt 10**400", lambda: simulate(R, omega=ONES, dt=10**400), "dt"),
+    ("duration 1e300", lambda: simulate(R, omega=ONES, duration=1e300), "duration"),
+    ("dt 1e-300", lambda: simulate(R, omega=ONES, dt=1e-300), "dt"),
+    ("omega 10**400", lambda: simulate(R, omega=[10**400, 1, 1, 1]), "omega"),
+    ("boolean omega", lambda: simulate(R, omega=np.array([True] * 4)), "omega"),
+    ("masked omega", lambda: simulate(R, omega=np.ma.masked_array(ONES, [0, 1, 0, 0])), "omega"),
+    ("text in an object array", lambda: simulate(R, omega=np.array(["1", 1, 1, 1], dtype=object)), "omega"),
+    ("batch a string", lambda: wheelsim.RobotBatch.of(R, 3, a="0.1"), "a"),
+    ("batch a complex", lambda: wheelsim.RobotBatch.of(R, 3, a=np.full((3, 4), 0.3 + 1j)), "a"),
+    ("batch a booleans", lambda: wheelsim.RobotBatch.of(R, 3, a=np.ones((3, 4), bool)), "a"),
+    ("batch size 10**9", lambda: wheelsim.RobotBatch.of(R, 10**9), "size"),
+    ("load_robot NUL", lambda: wheelsim.load_robot("robots/\0mecanum.yaml"), None),
+    ("load_robot bytes", lambda: wheelsim.load_robot(b"robots/mecanum.yaml"), "path"),
+    ("parse_robot int", lambda: wheelsim.parse_robot(5), "text"),
+    ("parse_robot bytes", lambda: wheelsim.parse_robot(b"name: x\n"), "text"),
+    ("Kinematics of None", lambda: Kinematics.of(None), "robot"),
+    ("analyze None", lambda: wheelsim.analyze(None), "kin"),
+    ("analyze a batch", lambda: wheelsim.analyze(Kinematics.of(wheelsim.RobotBatch.of(R, 3))), "kin"),
+    ("perturb errors None", lambda: wheelsim.perturb(DIFF, None, 10, 1), "errors"),
+    ("perturb errors dict", lambda: wheelsim.perturb(DIFF, {"seed": 1}, 10, 1), "errors"),
+    ("perturb robot None", lambda: wheelsim.perturb(None, ERRORS, 10, 1), "robot"),
+    ("png size 0", lambda: wheelsim.write_png(RUN, R, PNG, size=(0, 0)), "size"),
+    ("png of another robot's run", lambda: wheelsim.write_png(RUN, DIFF, PNG), "robot"),
+    ("png of no run", lambda: wheelsim.write_png(None, R, PNG), "traj"),
+    ("png theta of the wrong shape", lambda: wheelsim.write_png(RUN, R, PNG, theta=np.zeros((2, 4))), "theta"),
+    ("gif fps 0", lambda: wheelsim.write_gif(RUN, R, GIF, fps=0), "fps"),
+    ("gif max_frames 0", lambda: wheelsim.write_gif(RUN, R, GIF, max_frames=0), "max_frames"),
+    ("gif size negative", lambda: wheelsim.write_gif(RUN, R, GIF, size=(-1, 5)), "size"),
+    ("gif speed nan", lambda: wheelsim.write_gif(RUN, R, GIF, speed=float("nan")), "speed"),
+    ("gif reference text", lambda: wheelsim.write_gif(RUN, R, GIF, reference="abc"), "reference"),
+    ("html reference text", lambda: wheelsim.write_html(RUN, R, HTML, reference="abc"), "reference"),
+    ("html reference of the wrong shape", lambda: wheelsim.write_html(RUN, R, HTML, reference=[1, 2, 3]), "reference"),
+    ("layout of no robot", lambda: write_layout_png(None, PNG), "robot"),
     ("perturb negative seed", lambda: wheelsim.perturb(DIFF, ERRORS, 10, -1), "seed"),
     ("perturb seed 2**70", lambda: wheelsim.perturb(DIFF, ERRORS, 10, 2**70), "seed"),
     ("perturb float seed", lambda: wheelsim.perturb(DIFF, ERRORS, 10, 1.5), "seed"),
@@ -89,3 +129,25 @@ def test_misuse_raises_the_projects_error_in_api_words(what, call, source) -> No
     if source is not None:
         assert err.source == source, (err.source, str(err))
     assert err.message and len(str(err).splitlines()) == 1
+
+
+def test_a_float32_dt_says_why_it_is_off_the_grid() -> None:
+    with pytest.raises(WheelsimError) as info:
+        simulate(R, omega=ONES, dt=np.float32(0.1))
+    assert "float32" in str(info.value) and "0.10000000149011612" in str(info.value), str(info.value)
+    with pytest.raises(WheelsimError) as info:  # an ordinary off-grid dt says nothing of float32
+        simulate(R, omega=ONES, dt=0.3)
+    assert "float32" not in str(info.value)
+
+
+def test_huge_values_are_shortened_in_messages() -> None:
+    with pytest.raises(WheelsimError) as info:
+        simulate(R, omega=ONES, dt=1e-300)
+    assert len(str(info.value)) < 200, str(info.value)
+    with pytest.raises(WheelsimError) as info:
+        wheelsim.perturb(DIFF, ERRORS, 10, 10**900)
+    assert len(str(info.value)) < 200 and "901 characters" in str(info.value), str(info.value)
+
+
+def test_kinematics_of_a_path_loads_it_as_simulate_does() -> None:
+    assert Kinematics.of("robots/car.yaml").wheels == Kinematics.of(CAR).wheels

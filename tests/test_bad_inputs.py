@@ -227,3 +227,17 @@ def test_degenerate_run_simulates_and_warns(name: str, omega: str | None, tmp_pa
     assert _all_finite(_strict_json(out))
     text = (tmp_path / "run.csv").read_text().lower()
     assert "nan" not in text and "inf" not in text
+
+
+def test_undrawable_run_hints_at_skipping_pictures_only_where_it_can(tmp_path: Path,
+                                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    """run (which has --no-png --no-gif) says how to skip the pictures; plot (which has not) does not."""
+    robot = str(BAD / "valid" / "no_limits_mecanum.yaml")
+    far = ["run", robot, "--twist", "1e13,0,0", "--duration", "1", "--dt", "0.5", "--out", str(tmp_path / "o")]
+    code, _, err = run_main(far + ["--no-gif"], capsys)
+    assert code == 1 and "cannot draw the run" in err and "(--no-png --no-gif skip the pictures)" in err, err
+    code, _, err = run_main(far + ["--no-png", "--no-gif", "--csv", str(tmp_path / "far.csv")], capsys)
+    assert code == 0, err
+    code, _, err = run_main(["plot", str(tmp_path / "far.csv"), "--robot", robot, "--png", str(tmp_path / "p.png")],
+                            capsys)
+    assert code == 1 and "cannot draw the run" in err and "--no-png" not in err, err

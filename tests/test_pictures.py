@@ -405,7 +405,12 @@ def test_frames_longer_than_a_gif_can_hold_are_refused_with_a_speed_up() -> None
     t = np.linspace(0, 656, 11)
     with pytest.raises(OptionError) as err:
         plan_frames(t, max_frames=1, speed=1.0)  # one 656 s frame: over the 655.35 s a GIF can hold
-    assert "655.35" in str(err.value) and "--speed" in str(err.value)
+    assert "655.35" in str(err.value) and err.value.source == "speed"
+    assert err.value.hint == "give speed=20, or more frames: max_frames=2", err.value.hint
+    from wheelsim.cli.common import in_cli_words  # the library's words; the command line's are flags:
+
+    assert str(in_cli_words(err.value)).startswith("--speed: ")
+    assert err.value.hint == "give --speed 20, or more frames: --max-frames 2", err.value.hint
     plan = plan_frames(t, max_frames=1, speed=2.0)
     assert plan.delays.tolist() == [32800]
 

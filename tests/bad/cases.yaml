@@ -193,3 +193,8 @@
 - {id: drift-seed-huge, args: [drift, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --omega, "1,1", --runs, "50", --seed, "99999999999999999999999999", --out, "{out}"], code: 1, expect: ["seed", "is outside 0..9223372036854775807"]}
 - {id: umbmark-seed-negative, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --seed, "-1"], code: 1, expect: ["seed", "-1 is outside 0..9223372036854775807"]}
 - {id: umbmark-seed-2-to-63, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --seed, "9223372036854775808"], code: 1, expect: ["seed", "is outside"]}
+- {id: umbmark-steered-robot, args: [umbmark, "{robots}/swerve.yaml", --errors, "{bad}/valid/seed_only_errors.yaml"], code: 1, expect: ["robot 'swerve' has steered wheels", "UMBmark"]}
+- {id: umbmark-side-huge, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --side, "1e9"], code: 1, expect: ["--side:", "at most 5,000,000"]}
+- {id: umbmark-dt-tiny, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --dt, "1e-300"], code: 1, expect: ["--dt:", "5.26e+301 steps"]}
+- {id: run-duration-huge, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e300", --out, "{out}"], code: 1, expect: ["--duration:", "1e+301 steps"]}
+- {id: run-dt-tiny, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "1e-300", --out, "{out}"], code: 1, expect: ["--dt:", "1e+301 steps"]}

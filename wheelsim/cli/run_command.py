@@ -7,17 +7,18 @@ writers and prints a summary. :func:`plan_outputs` lists the files to write, one
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 import typer
 
-from ..errors import OptionError
+from ..errors import OptionError, OutputError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
@@ -177,6 +178,19 @@ def _looks_like_radians(psi_deg: float) -> bool:
     return 0 < abs(psi_deg) <= 2 * math.pi + 1e-3 and round(eighths) != 0 and abs(eighths - round(eighths)) < 2e-4
 
 
+@contextlib.contextmanager
+def _skip_hint() -> Iterator[None]:
+    """A run no picture can show: run and follow (which have --no-png and --no-gif) say how to skip them."""
+    from ..pictures.plot import UNDRAWABLE
+
+    try:
+        yield
+    except OutputError as exc:
+        if exc.message.startswith(UNDRAWABLE) and exc.hint is None:
+            exc.hint = "--no-png --no-gif skip the pictures"
+        raise
+
+
 def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: str | None,
                  fps: float | None, max_frames: int, *, every: int = 1, speed: float | None = None,
                  html: str | None = None, stem: str | None = None, reference: np.ndarray | None = None,
@@ -199,13 +213,14 @@ def plan_outputs(rob: Robot, out: str, csv: str | None, png: str | None, gif: st
         from .picture_commands import announce_gif, fps_warning, gif_progress
 
         fps_warning(fps, traj)
-        announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(), speed=speed,
-                             reference=reference))
+        with _skip_hint():
+            announce_gif(animate(traj, robot, file, fps=fps, max_frames=max_frames, progress=gif_progress(),
+                                 speed=speed, reference=reference))
 
     def write_png(traj: Trajectory, robot: Robot, file: str) -> None:
         from ..pictures.plot import write_png as plot
 
-        with progress.phase("PNG"):
+        with progress.phase("PNG"), _skip_hint():
             plot(traj, robot, file, reference=reference)
 
     def write_csv(traj: Trajectory, robot: Robot, file: str) -> None:

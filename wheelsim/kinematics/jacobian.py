@@ -18,12 +18,13 @@ W = pinv(M) exactly as the seed has it.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from decimal import Decimal
 
 import numpy as np
 
-from ..errors import KinematicsError
+from ..errors import KinematicsError, OptionError
 from ..model.batch import RobotBatch
 from ..model.robot import Robot, WheelArrays
 
@@ -299,8 +300,15 @@ class Kinematics:
         """The Jacobians of a robot ((n, 3) M) or of a batch ((B, n, 3) M, (B, 3, n) W).
 
         ``theta`` (n,) or (B, n), rad, replaces the mounting angles (steered wheels at a
-        steering angle).
+        steering angle). A robot file's path is loaded first, as :func:`wheelsim.simulate` does.
         """
+        if isinstance(robot, (str, os.PathLike)):
+            from ..model.robotfile import load_robot
+
+            robot = load_robot(robot)
+        if not isinstance(robot, (Robot, RobotBatch)):
+            raise OptionError(f"expected a Robot, a RobotBatch or a robot file's path, got {type(robot).__name__}",
+                              source="robot")
         w = robot.arrays()
         M, S = system(w, theta)
         if not (np.isfinite(M).all() and np.isfinite(S).all()):  # a validated Robot cannot get here
@@ -441,6 +449,11 @@ class Analysis:
 
 def analyze(kin: Kinematics) -> Analysis:
     """Rank, conditioning, lost, forbidden and fighting directions of a layout."""
+    if not isinstance(kin, Kinematics):
+        raise OptionError(f"expected a Kinematics (Kinematics.of(robot)), got {type(kin).__name__}", source="kin")
+    if kin.batched:
+        raise OptionError(f"analyze takes one robot's Kinematics, and these are of a batch of {len(kin.M)}",
+                          source="kin", hint="analyze each member: analyze(Kinematics.of(batch[i]))")
     M, S = kin.M, kin.S
     n = len(M)
     s = np.linalg.svd(M, compute_uv=False) if n else np.zeros(0)

@@ -17,10 +17,14 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from ..errors import OptionError
+from ..errors import OptionError, shown
+from .arrays import real_array
 from .robot import MAX_SIZE, MIN_SIZE, Robot, WheelArrays
 
 PARAMETERS = ("a", "theta", "dx", "dy", "phi")
+MAX_BATCH = 10_000_000
+"""Most robots in one batch: 5 parameters of 4 wheels of so many robots are 1.6 GB already
+(the most runs a drift study takes, each block of 1000 its own batch)."""
 """The per-wheel numbers a batch varies, in the order of :meth:`RobotBatch.of`'s keywords."""
 
 
@@ -89,15 +93,15 @@ class RobotBatch:
         for name, value in values.items():
             if value is None:
                 continue
-            try:
-                given[name] = np.asarray(value, dtype=float)
-            except (TypeError, ValueError):
-                raise OptionError(f"expected numbers, got {type(value).__name__}", source=name) from None
+            given[name] = real_array(value, name, "numbers (m, or rad for angles), broadcasting to (B, n)")
         n = len(robot.wheels)
         if size is None:
             size = max([int(np.prod(v.shape[:-1])) if v.ndim == 2 else 1 for v in given.values()] or [1])
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
-            raise OptionError(f"batch size must be a whole number >= 1, got {size!r}", source="size")
+            raise OptionError(f"batch size must be a whole number >= 1, got {shown(size)}", source="size")
+        if size > MAX_BATCH:
+            raise OptionError(f"batch size {size:,} is more than {MAX_BATCH:,} robots", source="size",
+                              hint="simulate a large study in batches (wheelsim.drift draws its runs 1000 at a time)")
         out: dict[str, np.ndarray] = {}
         for name in PARAMETERS:
             value = given.get(name, getattr(base, name))

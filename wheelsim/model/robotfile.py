@@ -9,7 +9,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import RobotFileError, WheelsimError
+from ..errors import RobotFileError, WheelsimError, shown
 from .robot import Body, Robot, Skid, Wheel
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
@@ -26,11 +26,19 @@ def load_robot(path: str | os.PathLike[str]) -> Robot:
     if not isinstance(path, (str, os.PathLike)):
         raise RobotFileError(f"expected the path of a robot file, got {type(path).__name__} {path!r:.40}", source="path")
     source = os.fspath(path)
+    if isinstance(source, bytes):
+        raise RobotFileError(f"expected the path of a robot file as text, got bytes {shown(source)}", source="path",
+                             hint="decode it first: os.fsdecode(path)")
+    if "\0" in source:
+        raise RobotFileError("a path cannot hold a NUL character", source=shown(source, 60))
     return parse_robot(read_text(source, RobotFileError, "robot file"), source)
 
 
 def parse_robot(text: str, source: str = "<robot>") -> Robot:
     """Validate robot-file YAML text; ``source`` names it in error messages."""
+    if not isinstance(text, str):
+        raise RobotFileError(f"expected the text of a robot file (a str), got {type(text).__name__} {shown(text)}",
+                             source="text", hint="decode bytes first; load_robot(path) reads a file")
     first = text.lstrip().split("\n", 1)[0].replace(" ", "")
     if first.startswith("t,") or source.lower().endswith(".csv"):
         raise RobotFileError("this looks like a CSV (a run's trajectory or a schedule), not a robot file",

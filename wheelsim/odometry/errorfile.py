@@ -27,7 +27,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..errors import ErrorFileError
+from ..errors import ErrorFileError, shown
 from ..model.robot import Robot
 from ..model.robotfile import did_you_mean, translate
 from ..model.yamlfile import Path, field_name, line_of, parse_yaml, read_text
@@ -193,7 +193,12 @@ def _known_at(path: Path) -> set[str]:
 
 def load_errors(path: str | os.PathLike[str]) -> ErrorModel:
     """Read and validate an error file. Raises :class:`ErrorFileError` naming file, field, line."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ErrorFileError(f"expected the path of an error file, got {type(path).__name__}", source="errors")
     source = os.fspath(path)
+    if isinstance(source, bytes) or "\0" in source:
+        raise ErrorFileError("expected the path of an error file as text without NUL characters",
+                             source=shown(source, 60))
     return parse_errors(read_text(source, ErrorFileError, "error file"), source)
 
 

@@ -81,6 +81,12 @@ def draw_block(robot: Robot, tol: Tolerances, seed: int, block: int, size: int) 
 
 def resolve_errors(robot: Robot, errors: ErrorModel | Tolerances | str | os.PathLike[str]) -> tuple[Tolerances, int]:
     """An error model (object or file) against ``robot``: its tolerances and its seed."""
+    if not isinstance(robot, Robot):
+        raise OptionError(f"expected a Robot, got {type(robot).__name__}", source="robot",
+                          hint="load it with wheelsim.load_robot(path)")
+    if not isinstance(errors, (ErrorModel, Tolerances, str, os.PathLike)):
+        raise OptionError(f"expected an error file's path or an ErrorModel, got {type(errors).__name__}",
+                          source="errors", hint="e.g. errors='errors/differential_radius.yaml'")
     if isinstance(errors, Tolerances):
         return errors, 0
     model = errors if isinstance(errors, ErrorModel) else load_errors(errors)

@@ -29,10 +29,13 @@ import numpy as np
 from ..errors import KinematicsError, OptionError
 from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
+from .batchmotion import check_batchable
 from .drift import Study, drive_runs
 from .errorfile import Tolerances
 from .perturb import ENCODERS, SLIP, check_seed, draw_block, generator
 
+MAX_STEPS = 5_000_000
+"""Most steps of one square (each way)."""
 RUNS = 5
 """Runs each way (Borenstein and Feng's protocol)."""
 
@@ -77,11 +80,19 @@ def square_steps(robot: Robot, side: float, direction: int, speed: float, turn_r
     for value, name in ((side, "side"), (speed, "speed"), (turn_rate, "turn_rate"), (dt, "dt")):
         if not (math.isfinite(value) and value > 0):
             raise OptionError(f"must be a positive number, got {value!r}", source=name)
+    leg_steps, turn_steps = side / speed / dt, (math.pi / 2) / turn_rate / dt
+    if not 4 * (leg_steps + turn_steps) <= MAX_STEPS:  # also an overflow to inf
+        # name the value furthest from its default in the direction that adds steps (--side 1e9: side)
+        growth = {"side": side / 4.0, "speed": 0.4 / speed, "turn_rate": 0.5 / turn_rate, "dt": 0.01 / dt}
+        blame = max(growth, key=lambda k: growth[k])
+        total = 4 * (leg_steps + turn_steps)
+        count = f"{total:,.0f}" if total < 1e15 else f"{total:.3g}" if math.isfinite(total) else "more than 1e308"
+        raise OptionError(f"a square of side {side:g} m at {speed:g} m/s, turning at {turn_rate:g} rad/s, takes "
+                          f"{count} steps of dt {dt:g} s; at most {MAX_STEPS:,} are allowed", source=blame,
+                          hint="a smaller side, a faster speed or turn rate, or a larger dt")
     kin = Kinematics.of(robot)
-    legs = max(1, round(side / speed / dt))
-    turns = max(1, round((math.pi / 2) / turn_rate / dt))
-    if 4 * (legs + turns) > 5_000_000:
-        raise OptionError(f"{4 * (legs + turns):,} steps: make dt larger", source="dt")
+    legs = max(1, round(leg_steps))
+    turns = max(1, round(turn_steps))
     forward = kin.inverse(np.array([side / (legs * dt), 0.0, 0.0])) * dt
     turn = kin.inverse(np.array([0.0, 0.0, direction * (math.pi / 2) / (turns * dt)])) * dt
     one = np.vstack([np.tile(forward, (legs, 1)), np.tile(turn, (turns, 1))])
@@ -109,6 +120,7 @@ def umbmark(robot: Robot, tol: Tolerances, seed: int, side: float = 4.0, runs: i
     if isinstance(runs, bool) or not 1 <= runs <= 1000:
         raise OptionError(f"runs each way must be from 1 to 1000, got {runs!r}", source="runs")
     seed = check_seed(seed)
+    check_batchable(robot)  # before the square's inverse kinematics, which a steered robot fails
     params = np.repeat(draw_block(robot, tol, seed, 0, 1), runs, axis=0)  # one robot, driven again and again
     errors = []
     for stream, direction in ((0, -1), (1, +1)):

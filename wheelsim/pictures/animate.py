@@ -152,12 +152,12 @@ class GifInfo:
 def check_frame_options(fps: float | None, max_frames: int, speed: float | None = None) -> None:
     """Refuse a frame rate, frame count or speed-up that cannot make a GIF (OptionError)."""
     if fps is not None and not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
-        raise OptionError(f"frame rate {fps!r} must be a positive number of frames per second", source="--fps")
+        raise OptionError(f"frame rate {fps!r} must be a positive number of frames per second", source="fps")
     if isinstance(max_frames, bool) or not isinstance(max_frames, (int, np.integer)) or not 1 <= max_frames <= HARD_MAX_FRAMES:
-        raise OptionError(f"{max_frames!r} must be a whole number from 1 to {HARD_MAX_FRAMES}", source="--max-frames")
+        raise OptionError(f"{max_frames!r} must be a whole number from 1 to {HARD_MAX_FRAMES}", source="max_frames")
     if speed is not None and not (isinstance(speed, (int, float)) and math.isfinite(speed) and 0 < speed <= 1e9):
         raise OptionError(f"speed {speed!r} must be a positive number (times faster than real time), at most 1e9",
-                          source="--speed")
+                          source="speed")
 
 
 def auto_speed(duration: float) -> float:
@@ -195,11 +195,12 @@ def plan_frames(t: np.ndarray, fps: float | None = None, max_frames: int = DEFAU
     reason = min(limits, key=lambda k: (limits[k], k != "every row"))
     frames = max(1, min(limits.values()))
     if -(-total // frames) > MAX_DELAY_CS:
+        need = -(-total // MAX_DELAY_CS)  # frames short enough at this speed, if the run has rows for them
+        more = f", or more frames: max_frames={need}" if need <= min(states, HARD_MAX_FRAMES) else ""
         raise OptionError(f"a GIF frame lasts at most {MAX_DELAY_CS / 100:g} s, and at speed {speed:g} each of the "
                           f"{frames} frame{'s' if frames > 1 else ''} of this {T:g} s run would last "
-                          f"{total / frames / 100:g} s", source="--speed",
-                          hint=f"give --speed {auto_speed(T) if auto_speed(T) > speed else speed * 10:g}, "
-                               "or more frames with --max-frames")
+                          f"{total / frames / 100:g} s", source="speed",
+                          hint=f"give speed={auto_speed(T) if auto_speed(T) > speed else speed * 10:g}" + more)
     rows = np.round(np.linspace(0, states - 1, frames)).astype(int) if frames > 1 else np.zeros(1, int)
     bounds = np.round(np.arange(frames + 1) * (total / frames)).astype(int)
     return FramePlan(rows=rows, delays=np.diff(bounds), reason=None if frames == states else reason)
@@ -290,7 +291,7 @@ def _background(traj: Trajectory, robot: Robot, fp: draw.Footprint, angles: np.n
     fig, ax, limits, aw, k, rows, breaks = still_figure(traj, robot, fp, angles, ext_rows, size, reference, clock_px)
     rgba = np.asarray(fig.canvas.buffer_rgba())
     if rgba.shape[:2] != (h, w):  # pragma: no cover - Agg renders exactly figsize * dpi
-        raise OptionError(f"rendered {rgba.shape[1]}x{rgba.shape[0]} instead of {w}x{h}", source="--size")
+        raise OptionError(f"rendered {rgba.shape[1]}x{rgba.shape[0]} instead of {w}x{h}", source="size")
     (px0, py0), (px1, py1) = ax.transData.transform([(0.0, 0.0), (1.0, 1.0)])
     pixmap = _PixelMap(px0, px1 - px0, h - py0, py1 - py0)  # display y runs up, image y down
 
@@ -342,9 +343,10 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     """
     from PIL import ImageDraw, ImageFont
 
-    size = plot.check_size(size, "--size")
+    size = plot.check_size(size, "size")
     plot.check_extension(path, ".gif", "path")
     check_frame_options(fps, max_frames, speed)
+    reference = plot.check_picture_inputs(traj, robot, theta, reference)
     plot.check_drawable(traj, path)
     T = traj.duration
     played = auto_speed(T) if speed is None else float(speed)

@@ -201,6 +201,7 @@ def write_html(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, 
     text = os.fspath(path)
     if os.path.splitext(text)[1].lower() != ".htm":
         plot.check_extension(text, ".html", "path")
+    reference = plot.check_picture_inputs(traj, robot, theta, reference)
     plot.check_drawable(traj, path)
     page = html_page(traj, robot, theta=theta, reference=reference, title=title)
     with atomic_file(text, "wb") as f:

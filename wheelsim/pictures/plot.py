@@ -89,6 +89,43 @@ def check_extension(path: str | os.PathLike[str], ext: str, option: str) -> str:
     return text
 
 
+UNDRAWABLE = "cannot draw the run"
+"""How the message of a run no picture can show begins (``run`` and ``follow`` add how to skip them)."""
+
+
+def check_picture_inputs(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
+                         reference: np.ndarray | None = None) -> np.ndarray | None:
+    """Refuse (OptionError naming ``traj``, ``robot``, ``theta`` or ``reference``) what a picture
+    cannot draw: something that is not a Trajectory or a Robot, a run whose wheels the robot does
+    not have, wheel angles that are not (N+1, n) numbers, or a reference path that is not (P, 2+)
+    finite numbers in m. Returns the reference as a float array (or None)."""
+    from ..model.arrays import real_array
+
+    if not isinstance(traj, Trajectory):
+        raise OptionError(f"expected a Trajectory (what simulate returns), got {type(traj).__name__}", source="traj")
+    if not isinstance(robot, Robot):
+        raise OptionError(f"expected a Robot, got {type(robot).__name__}", source="robot",
+                          hint="load it with wheelsim.load_robot(path)")
+    names = set(robot.wheel_names)
+    run_wheels = list(traj.wheels) + list(traj.steer_wheels or ()) + list(traj.castor_wheels or ())
+    missing = [w for w in run_wheels if w not in names]
+    if missing:
+        raise OptionError(f"the run (robot {traj.robot!r}) has wheel {missing[0]!r}, which robot "
+                          f"{robot.name!r} does not have", source="robot",
+                          hint="draw a run with the robot that made it")
+    if theta is not None:
+        angles = real_array(theta, "theta", "wheel angles (rad), one row per state and one column per wheel")
+        if angles.shape != (len(traj.t), len(robot.wheels)) or not np.all(np.isfinite(angles)):
+            raise OptionError(f"expected ({len(traj.t)}, {len(robot.wheels)}) finite wheel angles (rad), got shape "
+                              f"{angles.shape}", source="theta")
+    if reference is None:
+        return None
+    path = real_array(reference, "reference", "a path of (x, y) points in m, shape (P, 2)")
+    if path.ndim != 2 or path.shape[1] < 2 or not np.all(np.isfinite(path[:, :2])):
+        raise OptionError(f"expected (P, 2) finite points (x, y) in m, got shape {path.shape}", source="reference")
+    return path
+
+
 def check_drawable(traj: Trajectory, path: str | os.PathLike[str] | None = None) -> None:
     """Refuse a run no picture can show: non-finite poses, or poses beyond :data:`MAX_COORD` m (OutputError).
 
@@ -109,15 +146,13 @@ def check_drawable(traj: Trajectory, path: str | os.PathLike[str] | None = None)
             continue  # the usual case, in two passes: everything finite and near enough
         if not np.all(np.isfinite(part)):
             k = start + int(np.flatnonzero(~np.all(np.isfinite(part), axis=1))[0])
-            raise OutputError(f"cannot draw the run: the pose at t = {traj.t[k]:g} s is not finite "
-                              f"({', '.join(f'{v:g}' for v in pose[k])})",
-                              hint="--no-png --no-gif skip the pictures")
+            raise OutputError(f"{UNDRAWABLE}: the pose at t = {traj.t[k]:g} s is not finite "
+                              f"({', '.join(f'{v:g}' for v in pose[k])})")
         far = np.abs(part[:, :2]) > MAX_COORD
         if far.any():
             k = start + int(np.flatnonzero(far.any(axis=1))[0])
-            raise OutputError(f"cannot draw the run: it reaches x = {pose[k, 0]:.3g} m, y = {pose[k, 1]:.3g} m, "
-                              f"and a picture cannot show a robot beyond {MAX_COORD:g} m from the origin",
-                              hint="--no-png --no-gif skip the pictures")
+            raise OutputError(f"{UNDRAWABLE}: it reaches x = {pose[k, 0]:.3g} m, y = {pose[k, 1]:.3g} m, "
+                              f"and a picture cannot show a robot beyond {MAX_COORD:g} m from the origin")
 
 
 def new_figure(size: tuple[int, int]) -> Any:
@@ -623,8 +658,9 @@ def write_png(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *,
     Raises:
         OutputError: the run cannot be drawn (non-finite poses, or beyond 1e12 m).
     """
-    size = check_size(size, "--png-size")
+    size = check_size(size, "size")
     check_extension(path, ".png", "path")
+    reference = check_picture_inputs(traj, robot, theta, reference)
     check_drawable(traj, path)
     fig = figure_png(traj, robot, size, theta, reference)
     with atomic_file(os.fspath(path), "wb") as f:
@@ -906,8 +942,11 @@ def write_layout_png(robot: Robot, path: str | os.PathLike[str], *, size: tuple[
     Arrows and labels are placed so none crosses another wheel, arrow or label
     (:func:`place_arrows`, :func:`place_labels`).
     """
-    size = check_size(size, "--png-size")
+    size = check_size(size, "size")
     check_extension(path, ".png", "path")
+    if not isinstance(robot, Robot):
+        raise OptionError(f"expected a Robot, got {type(robot).__name__}", source="robot",
+                          hint="load it with wheelsim.load_robot(path)")
     fig = figure_layout(robot, size)
     with atomic_file(os.fspath(path), "wb") as f:
         fig.savefig(f, format="png", dpi=DPI, metadata={"Software": None})

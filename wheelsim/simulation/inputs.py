@@ -20,20 +20,14 @@ from typing import Union
 import numpy as np
 
 from ..errors import OptionError
+from ..model.arrays import real_array
 from .schedule_files import SegmentSchedule, TableSchedule
 from .timegrid import MAX_STEPS
 
 
 def _numbers(value: object, name: str, what: str) -> np.ndarray:
-    """value as a float array, refusing strings, complex numbers, ragged lists and mappings."""
-    if isinstance(value, (str, bytes, dict)) or value is None:
-        raise OptionError(f"expected {what}, got {type(value).__name__} {value!r:.40}", source=name)
-    if isinstance(value, np.ndarray) and np.iscomplexobj(value):
-        raise OptionError(f"expected real numbers ({what}), got complex values", source=name)
-    try:
-        a = np.asarray(value, dtype=float)  # no copy of a float array: per-step inputs can be large
-    except (TypeError, ValueError):
-        raise OptionError(f"expected {what}, got {value!r:.60}", source=name) from None
+    """value as a float array, refusing strings, booleans, complex numbers, ragged lists and mappings."""
+    a = real_array(value, name, what)  # no copy of a float array: per-step inputs can be large
     if a.ndim == 0:
         raise OptionError(f"expected {what}, got one number {float(a):g}", source=name)
     # one sum is far cheaper than an elementwise mask; only a non-finite sum needs the full check

@@ -9,22 +9,40 @@ import math
 
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, shown
 
 MAX_STEPS = 50_000_000
 """Most steps one run may have: (N+1) poses, twists and wheel speeds are ~3 GB there."""
 DEFAULT_DURATION = 10.0
 """Seconds simulated for constant inputs when no duration is given (the seed's 10 s)."""
+DEFAULT_DT = 0.1
+"""simulate's default time step, s."""
 GRID_TOL = 1e-9
 """duration / dt must be within this (relative) of a whole number."""
 
 
 def _seconds(name: str, value: object) -> float:
     if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
-        raise OptionError(f"must be a number of seconds, got {value!r}", source=name)
-    if not math.isfinite(value) or value <= 0:
-        raise OptionError(f"must be a positive number of seconds, got {value!r}", source=name)
-    return float(value)
+        raise OptionError(f"must be a number of seconds, got {shown(value)}", source=name)
+    try:
+        seconds = float(value)
+    except OverflowError:  # a Python int beyond the float range
+        raise OptionError(f"must be a positive number of seconds, got an integer of {len(str(value)):,} digits",
+                          source=name) from None
+    if not math.isfinite(seconds) or seconds <= 0:
+        raise OptionError(f"must be a positive number of seconds, got {shown(value)}", source=name)
+    return seconds
+
+
+def _num(x: float) -> str:
+    """``x`` short (``%g``) when that is exact, else every digit: 0.1 as a float32 is 0.10000000149011612."""
+    text = f"{x:g}"
+    return text if float(text) == x else repr(x)
+
+
+def _count(x: float) -> str:
+    """A step count for a message: digits with commas, or 1.2e+301 for one too long to read."""
+    return f"{x:,.0f}" if x < 1e15 else f"{x:.3g}"
 
 
 def check_dt(dt: object) -> float:
@@ -41,17 +59,22 @@ def step_count(duration: float, dt: float) -> int:
     """
     total, step = _seconds("duration", duration), check_dt(dt)
     ratio = total / step
-    if not math.isfinite(ratio):
-        raise OptionError(f"duration {total:g} s / dt {step:g} s overflows", source="dt")
+    if not ratio <= MAX_STEPS:  # also an overflow to inf
+        # Name the value further from an ordinary run (10 s at 0.1 s): --duration 1e300 is the
+        # duration's fault, --dt 1e-300 the step's.
+        blame = "duration" if total / DEFAULT_DURATION >= DEFAULT_DT / step else "dt"
+        asked = (f"duration {total:g} s / dt {step:g} s overflows" if not math.isfinite(ratio) else
+                 f"duration {total:g} s at dt {step:g} s asks for {_count(ratio)} steps")
+        raise OptionError(f"{asked}; at most {MAX_STEPS:,} steps are allowed", source=blame,
+                          hint="use a larger dt or a shorter duration")
     steps = round(ratio)
-    if steps > MAX_STEPS:
-        raise OptionError(
-            f"duration {total:g} s at dt {step:g} s asks for {steps:,} steps; at most {MAX_STEPS:,} are allowed",
-            source="dt", hint="use a larger dt or a shorter duration")
     if steps < 1 or abs(ratio - steps) > GRID_TOL * ratio:
         near = max(1, steps)
+        meant = float(f"{step:g}")
+        why = (f"; dt is {step!r}: {step:g} as a float32, give it as a Python float"
+               if meant != step and float(np.float32(meant)) == step else "")
         raise OptionError(
-            f"duration {total:g} s is not a whole number of steps of dt {step:g} s ({ratio:.6g} steps)",
+            f"duration {_num(total)} s is not a whole number of steps of dt {_num(step)} s ({ratio:.10g} steps){why}",
             source="dt", hint=f"e.g. dt={total / near:.6g} ({near} steps) or duration={near * step:.6g}")
     return steps
 
