@@ -151,3 +151,16 @@ def test_huge_values_are_shortened_in_messages() -> None:
 
 def test_kinematics_of_a_path_loads_it_as_simulate_does() -> None:
     assert Kinematics.of("robots/car.yaml").wheels == Kinematics.of(CAR).wheels
+
+
+def test_a_900000_character_name_makes_a_short_one_line_error() -> None:
+    with pytest.raises(WheelsimError) as info:
+        wheelsim.parse_robot("name: " + "x" * 900_000 + "\nwheels:\n  - {name: w, a: 0.1, dx: 0, dy: 0}\n")
+    assert len(str(info.value)) < 300 and "not a plain name" in str(info.value), str(info.value)[:300]
+
+
+def test_any_overlong_message_is_cut_in_its_middle_keeping_both_ends() -> None:
+    err = wheelsim.errors.OptionError("x" * 10_000 + " the end", source="omega", hint="the hint")
+    text = str(err)
+    assert len(text) <= wheelsim.errors.MAX_CHARS and text.startswith("omega: xxx") and text.endswith("(the hint)")
+    assert "characters]" in text and len(text.splitlines()) == 1

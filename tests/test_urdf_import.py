@@ -210,3 +210,38 @@ def test_a_base_below_the_wheels_link_finds_them_upwards(tmp_path: Path, capsys:
     robot, _ = imported(tmp_path, capsys, "husky.urdf", "--base", "base_footprint")
     np.testing.assert_allclose(wheelsim.Kinematics.of(robot).M,
                                wheelsim.Kinematics.of(wheelsim.load_robot(URDF / "husky.yaml")).M, atol=1e-12)
+
+
+def _two_wheels(left: str, right: str, link: str = "lw") -> str:
+    return f"""<robot name="r"><link name="base_link"/>
+      <joint name="{left}" type="continuous"><parent link="base_link"/><child link="{link}"/><origin xyz="0 0.2 0"/>
+        <axis xyz="0 1 0"/></joint><link name="{link}"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <joint name="{right}" type="continuous"><parent link="base_link"/><child link="rw"/><origin xyz="0 -0.2 0"/>
+        <axis xyz="0 1 0"/></joint><link name="rw"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      </robot>"""
+
+
+def test_joints_that_become_one_wheel_name_are_the_urdfs_fault(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """'a b' and 'a_b' both become wheel a_b: the error names the URDF and both joints, not an
+    output file that was never written."""
+    path = tmp_path / "twins.urdf"
+    path.write_text(_two_wheels("a b", "a_b"))
+    out = tmp_path / "out.yaml"
+    _refused(capsys, ["import", str(path), "--out", str(out)], f"{path}: joint 'a_b'", "joints 'a b' and 'a_b'")
+    assert not out.exists()
+    code, _, err = run_main(["import", str(path), "--out", str(out)], capsys)
+    assert "out.yaml" not in err, err
+
+
+def test_names_with_line_breaks_stay_inside_their_comments(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A link named with &#10; (a newline) and YAML's other line breaks must not end a comment."""
+    path = tmp_path / "odd.urdf"
+    path.write_text(_two_wheels("l", "r", link="lw&#10;name: evil&#133;x&#8232;y&#13;z"))
+    out = tmp_path / "odd.yaml"
+    code, _, err = run_main(["import", str(path), "--out", str(out)], capsys)
+    assert code == 0, err
+    robot = wheelsim.load_robot(out)
+    assert robot.name == "r" and [w.name for w in robot.wheels] == ["l", "r"]
+    text = out.read_text()
+    assert "lw\\nname: evil\\x85x\\u2028y\\rz" in text
+    assert not any(line.startswith("name: evil") for line in text.splitlines())

@@ -7,6 +7,10 @@ command line can print it as one line, ``file:line: field: message (hint)``, and
 
 from __future__ import annotations
 
+MAX_CHARS = 560
+"""The longest message: past it, its middle is cut (the file, field and hint at its ends stay),
+so that with "wheelsim: error: " the line stays under 600 characters."""
+
 
 def shown(value: object, limit: int = 40) -> str:
     """``repr(value)`` for a message, cut to about ``limit`` characters with its full length said,
@@ -57,7 +61,12 @@ class WheelsimError(Exception):
         if self.field:
             parts.append(self.field)
         text = ": ".join(parts + [self.message])
-        return f"{text} ({self.hint})" if self.hint else text
+        text = f"{text} ({self.hint})" if self.hint else text
+        if len(text) > MAX_CHARS:  # a value echoed whole (a 900,000-character name): still one readable line
+            cut = len(text) - MAX_CHARS + 40
+            keep = (len(text) - cut) // 2
+            text = f"{text[:keep]} ...[{cut:,} characters]... {text[-keep:]}"
+        return text
 
 
 class RobotFileError(WheelsimError):

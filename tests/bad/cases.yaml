@@ -198,3 +198,9 @@
 - {id: umbmark-dt-tiny, args: [umbmark, "{robots}/differential.yaml", --errors, "{robots}/../errors/differential_radius.yaml", --dt, "1e-300"], code: 1, expect: ["--dt:", "5.26e+301 steps"]}
 - {id: run-duration-huge, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --duration, "1e300", --out, "{out}"], code: 1, expect: ["--duration:", "1e+301 steps"]}
 - {id: run-dt-tiny, args: [run, "{robots}/mecanum.yaml", --omega, "1,1,1,1", --dt, "1e-300", --out, "{out}"], code: 1, expect: ["--dt:", "1e+301 steps"]}
+
+# ---- messages that broke the one-clear-line promise (probe section 8) ----------------------
+- {id: control-character, args: [info, "{bad}/robots/control_character.yaml"], code: 1, expect: ["control_character.yaml:2:", "character U+001B is not allowed in YAML"]}
+- {id: lone-surrogate-name, args: [info, "{bad}/robots/name_surrogate.yaml"], code: 1, expect: ["name_surrogate.yaml:1: name:", "not valid Unicode"]}
+- {id: error-file-seed-huge, args: [drift, "{robots}/differential.yaml", --errors, "{bad}/errors/seed_huge.yaml", --omega, "1,1", --runs, "5", --out, "{out}"], code: 1, expect: ["seed_huge.yaml:2: seed:", "must be less than 9223372036854775808, got 99999999999999999999999999999"]}
+- {id: error-file-radius-bias-to-zero, args: [drift, "{robots}/differential.yaml", --errors, "{bad}/errors/radius_bias_to_zero.yaml", --omega, "1,1", --runs, "5", --out, "{out}"], code: 1, expect: ["radius_bias_to_zero.yaml:4: wheels.all.a:", "a radius of"]}

@@ -14,6 +14,7 @@ direction is k x z and theta = atan2(-k_x, k_y) in the base frame; a standard le
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from dataclasses import dataclass
@@ -114,6 +115,13 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
     if not wheels:
         raise UrdfError(f"no continuous wheel joint hangs from {base!r} (or a link fixed to it)", source=source,
                         field="--base", hint="name the link the wheels are on with --base")
+    seen: dict[str, str] = {}
+    for w in wheels:
+        if w.name in seen:
+            raise UrdfError(f"joints {seen[w.name]!r} and {w.joint!r} both become the wheel name {w.name!r}",
+                            source=source, field=f"joint {w.joint!r}",
+                            hint="rename one of the joints: wheel names are letters, digits, - and _")
+        seen[w.name] = w.joint
     if roller:
         unknown = sorted(set(roller) - {w.name for w in wheels} - {w.joint for w in wheels})
         if unknown:
@@ -251,25 +259,35 @@ def _num(x: float, digits: int = 12) -> str:
 
 def robot_yaml(robot: UrdfRobot, source: str) -> str:
     """The robot file: every wheel as one flow mapping, with comments saying where each number came from."""
-    lines = [f"# wheelsim robot file imported from the URDF {source} by `wheelsim import`",
-             f"# base link: {robot.base}; wheels: the continuous joints hanging from it (through fixed joints),",
+    lines = [f"# wheelsim robot file imported from the URDF {_c(source)} by `wheelsim import`",
+             f"# base link: {_c(robot.base)}; wheels: the continuous joints hanging from it (through fixed joints),",
              "# in the URDF's joint order. Lengths in metres, angles in degrees.",
-             *[f"# note: {n}" for n in robot.notes],
+             *[f"# note: {_c(n)}" for n in robot.notes],
              f"name: {robot.name}",
-             f"description: imported from {source}"]
+             f"description: {json.dumps('imported from ' + source, ensure_ascii=False)}"]
     if robot.body is not None:
         length, width, bx, by = robot.body
         lines.append(f"body: {{length: {_y(length)}, width: {_y(width)}, dx: {_y(bx)}, dy: {_y(by)}}}"
-                     f"  # {robot.body_note}")
+                     f"  # {_c(robot.body_note)}")
     lines.append("wheels:")
     for w in robot.wheels:
-        lines += [f"  # {n}" for n in w.notes]
+        lines += [f"  # {_c(n)}" for n in w.notes]
         fields = [f"name: {w.name}", f"type: {w.kind}", f"a: {_y(w.a)}", f"theta: {_y(w.theta)}",
                   f"dx: {_y(w.dx)}", f"dy: {_y(w.dy)}"]
         if w.phi is not None:
             fields.append(f"phi: {_y(w.phi)}")
         lines.append("  - {" + ", ".join(fields) + "}")
     return "\n".join(lines) + "\n"
+
+
+_BREAKS = re.compile("[\x00-\x1f\x7f\x85\u2028\u2029]")
+
+
+def _c(text: str) -> str:
+    """``text`` for a YAML comment: on one line, whatever a URDF's names hold (a link named with
+    ``&#10;`` is a newline, which would end the comment and start YAML). Control characters and
+    YAML's line breaks are written as escapes (``\\n``)."""
+    return _BREAKS.sub(lambda m: repr(m.group())[1:-1], text)
 
 
 def _y(x: float) -> str:

@@ -6,7 +6,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..errors import OptionError, WheelsimError
+from ..errors import OptionError, RobotFileError, UrdfError, WheelsimError
 from ..model.robotfile import load_robot
 from ..model.textfile import read_text
 from ..output.outputset import OutputSet
@@ -110,7 +110,11 @@ def import_command(
     text = read_text(urdf, OptionError, "URDF", MAX_URDF_BYTES)
     result = read_urdf(text, urdf, base, roller, roller_all)
     document = robot_yaml(result, urdf)
-    parse_robot(document, out or "<imported robot>")  # what is written must be a valid robot file
+    try:  # what is written must be a valid robot file; if not, the fault is the URDF's, not the unwritten file's
+        parse_robot(document, "<imported robot>")
+    except RobotFileError as exc:
+        raise UrdfError(f"the robot file made from it would not load: {exc.field + ': ' if exc.field else ''}"
+                        f"{exc.message}", source=urdf, hint=exc.hint) from None
     if outs is None:
         typer.echo(document, nl=False)
         return

@@ -90,7 +90,7 @@ def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: s
             message = f"required key {path[-1]!r} is missing"
         hint = _MISSING_HINTS.get(str(path[-1])) if known_at is None else None
     elif kind == "string_pattern_mismatch":
-        message = f"{value!r} is not a plain name"
+        message = f"{_show(value)} is not a plain name"
         hint = "use letters, digits, '-' and '_' only (1 to 64); names become file names and CSV columns"
     elif kind in ("finite_number",):
         message = f"{value!r} is not a finite number"
@@ -109,6 +109,11 @@ def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: s
         message = f"must be at least {err['ctx']['ge']}, got {_show(value)}"
         if err["ctx"]["ge"] < 0:
             hint = "lengths are in metres; wheelsim models robots up to 10 km across"
+    elif kind == "string_unicode":
+        message = "the text is not valid Unicode (it holds a lone surrogate, e.g. \\ud800)"
+        hint = "write the character itself, or a pair of surrogates for one beyond U+FFFF"
+    elif kind == "less_than":
+        message = f"must be less than {err['ctx']['lt']}, got {_show(value)}"
     elif kind == "less_than_equal":
         message = f"must be at most {err['ctx']['le']}, got {_show(value)}"
         hint = "lengths are in metres; wheelsim models robots up to 10 km across"

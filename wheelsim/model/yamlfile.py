@@ -66,7 +66,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     """Read a small UTF-8 text file (at most MAX_BYTES), refusing what is missing, a
     directory, not a regular file, huge or binary. ``what`` names the file's role in messages
     ("robot file", "schedule")."""
-    return textfile.read_text(path, error, what, MAX_BYTES, note=f"a {what} is a few KiB")
+    return textfile.read_text(path, error, what, MAX_BYTES, note=f"{'an' if what[:1] in 'aeiou' else 'a'} {what} is a few KiB")
 
 
 EMPTY_HINTS: dict[type[WheelsimError], str] = {
@@ -94,8 +94,14 @@ def parse_yaml(text: str, source: str, error: type[WheelsimError]) -> tuple[Any,
         problem = exc.problem or exc.context or "invalid YAML"
         hint = "YAML indents with spaces, never tabs" if "\\t" in problem or "tab" in problem else None
         raise error(f"YAML syntax error: {problem}", source=source, line=line, hint=hint) from None
+    except yaml.reader.ReaderError as exc:  # a character YAML does not allow: no mark, a position
+        line = text.count("\n", 0, exc.position) + 1 if isinstance(exc.position, int) else None
+        char = exc.character if isinstance(exc.character, int) else None
+        what = "a character" if char is None else f"character U+{char:04X}"
+        raise error(f"{what} is not allowed in YAML", source=source, line=line,
+                    hint="remove control characters; YAML takes printable text, tabs and line breaks") from None
     except yaml.YAMLError as exc:
-        raise error(f"YAML error: {exc}", source=source) from None
+        raise error(f"YAML error: {' '.join(str(exc).split())}", source=source) from None
     except RecursionError:
         raise error(f"YAML nested too deeply (more than {MAX_DEPTH} levels)", source=source) from None
     if node is None:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Annotated, Any
 
 import numpy as np
@@ -129,6 +129,7 @@ class ErrorModel(BaseModel):
                 raise self._error(f"robot {robot.name!r} has no wheel {key!r}", ("wheels", key),
                                   f"did you mean {close[0]!r}?" if close else "its wheels: " + ", ".join(names) + ", or all")
         rollers = [w.type == "roller" for w in robot.wheels]
+        origin: dict[tuple[int, int], tuple[str, int | None]] = {}
         for key in ("all",) + names:
             entry = self.wheels.get(key)
             if entry is None:
@@ -148,7 +149,10 @@ class ErrorModel(BaseModel):
                                           ("wheels", key, "phi"), "remove phi; it applies to roller wheels")
                     bias[p, i] = spread.bias * scale
                     sigma[p, i] = spread.sigma * scale
-        return Tolerances(names, bias, sigma, self.encoders.ticks_per_rev, self.encoders.noise, self.slip.k)
+                    path = ("wheels", key, param)
+                    origin[p, i] = (field_name(path), line_of(self._lines, path))
+        return Tolerances(names, bias, sigma, self.encoders.ticks_per_rev, self.encoders.noise, self.slip.k,
+                          self._source, origin)
 
     def _error(self, message: str, path: Path, hint: str | None = None) -> ErrorFileError:
         return ErrorFileError(message, source=self._source, field=field_name(path), line=line_of(self._lines, path),
@@ -165,6 +169,8 @@ class Tolerances:
         ticks_per_rev: encoder ticks per revolution, or None for exact readings.
         noise: encoder noise, ticks, 1 sigma.
         k: slip variance of a wheel's travel per metre travelled, m.
+        source: the error file, for messages.
+        origin: (parameter index, wheel index) -> (field, line) in the error file that set it.
     """
 
     wheels: tuple[str, ...]
@@ -173,6 +179,13 @@ class Tolerances:
     ticks_per_rev: int | None
     noise: float
     k: float
+    source: str = "<errors>"
+    origin: dict[tuple[int, int], tuple[str, int | None]] = field(default_factory=dict)
+
+    def error(self, message: str, param: int, wheel: int, hint: str | None = None) -> ErrorFileError:
+        """An ErrorFileError at the error file's entry that set parameter ``param`` of wheel ``wheel``."""
+        where, line = self.origin.get((param, wheel), (f"wheels.{self.wheels[wheel]}.{PARAMETERS[param]}", None))
+        return ErrorFileError(message, source=self.source, field=where, line=line, hint=hint)
 
     @property
     def tick(self) -> float:

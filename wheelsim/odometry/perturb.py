@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import ErrorFileError, OptionError, shown
+from ..errors import OptionError, shown
 from ..model.robot import Robot
 from .errorfile import PARAMETERS, ErrorModel, Tolerances, load_errors
 
@@ -73,9 +73,9 @@ def draw_block(robot: Robot, tol: Tolerances, seed: int, block: int, size: int) 
     values += nominal(robot) + tol.bias
     if np.any(values[:, 0] <= 0):
         i = int(np.argmax(np.any(values[:, 0] <= 0, axis=0)))
-        raise ErrorFileError(f"wheel {tol.wheels[i]!r}: a radius of {float(values[:, 0, i].min()):.3g} m was drawn; "
-                             "the spread of a is too wide for its radius", field=f"wheels.{tol.wheels[i]}.a",
-                             hint="a spread is 1 sigma; keep it a small fraction of the radius")
+        raise tol.error(f"wheel {tol.wheels[i]!r}: a radius of {float(values[:, 0, i].min()):.3g} m was drawn; "
+                        "the bias or spread of a is too large for its radius", 0, i,
+                        hint="a spread is 1 sigma; keep it and the bias a small fraction of the radius")
     return values
 
 

@@ -1,0 +1,4 @@
+name: esc
+# a raw ESC byte: 
+wheels:
+  - {name: w, a: 0.1, dx: 0, dy: 0}
