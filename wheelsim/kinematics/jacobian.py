@@ -25,6 +25,7 @@ from decimal import Decimal
 import numpy as np
 
 from ..errors import KinematicsError, OptionError
+from ..model.arrays import real_array
 from ..model.batch import RobotBatch
 from ..model.robot import Robot, WheelArrays
 
@@ -348,10 +349,10 @@ class Kinematics:
 
     def _rows(self, value: object, width: int, name: str, what: str) -> np.ndarray:
         """value as finite floats (..., width) (for a batch (B, ..., width)), or a KinematicsError."""
-        try:
-            x = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise KinematicsError(f"expected {what}, got {type(value).__name__}", source=name) from None
+        try:  # text, booleans and complex numbers refused, not converted
+            x = real_array(value, name, what)
+        except OptionError as exc:
+            raise KinematicsError(exc.message, source=name, hint=exc.hint) from None
         least = 2 if self.batched else 1
         if x.ndim < least or x.shape[-1] != width or (self.batched and x.shape[0] != self.M.shape[0]):
             lead = f"({self.M.shape[0]}, ..., {width})" if self.batched else f"({width},) or (N, {width})"
