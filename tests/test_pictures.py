@@ -92,7 +92,7 @@ def test_fast_runs_are_capped_at_50_fps_and_max_frames() -> None:
     assert len(capped.rows) == 20 * MAX_FPS and capped.reason == "50 fps cap"
     assert capped.delays.min() >= 2 and capped.delays.sum() == 2000
     limited = plan_frames(t, max_frames=37)
-    assert len(limited.rows) == 37 and "max-frames" in (limited.reason or "")
+    assert len(limited.rows) == 37 and limited.reason == "max_frames=37"  # the API's words; the CLI's --max-frames 37
     assert limited.delays.sum() == 2000 and limited.rows[-1] == 2000
     slow = plan_frames(t, fps=5)
     assert len(slow.rows) == 101 and slow.delays.sum() == 2000
@@ -424,6 +424,7 @@ def test_long_runs_play_faster_by_default_and_say_so(tmp_path) -> None:
     info = write_gif(traj, robot, tmp_path / "long.gif", size=SMALL, max_frames=30)
     assert info.speed == 10.0 and info.speed_note and info.noteworthy
     assert "10x faster" in info.describe()
+    assert "max_frames=30" in info.describe() and "speed=1: real time" in info.describe() and "--" not in info.describe()
     frames, delays = frames_of((tmp_path / "long.gif").read_bytes())
     assert len(frames) == 30 and sum(delays) == 60_000  # 600 s played in 60 s
     fast = write_gif(traj, robot, tmp_path / "fast.gif", size=SMALL, max_frames=30, speed=100)
@@ -1070,3 +1071,12 @@ def test_enlargement_shows_small_wheels_but_keeps_big_ones_inside_the_view() -> 
     assert draw.enlargement(fp_small, 1.0, 400.0, 7.0) == pytest.approx(7.0 / 0.6)
     # capped: the largest wheel (also the smallest here) ends at 0.25 * 20 px = 5 px
     assert draw.enlargement(fp_small, 1.0, 20.0, 7.0) == pytest.approx(5.0 / 0.6)
+
+
+def test_gif_note_on_the_command_line_names_flags(tmp_path, capsys) -> None:
+    from tests.cli_helpers import ROBOTS, run_main
+
+    code, _, err = run_main(["run", str(ROBOTS / "mecanum.yaml"), "--omega", "1,1,1,1", "--duration", "70",
+                             "--dt", "1", "--max-frames", "7", "--no-png", "--out", str(tmp_path / "o")], capsys)
+    assert code == 0, err
+    assert "--max-frames 7)" in err and "(--speed 1: real time)" in err and "max_frames=" not in err, err

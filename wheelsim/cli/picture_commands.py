@@ -17,7 +17,7 @@ import typer
 from ..errors import OptionError
 from ..output.outputset import OutputSet
 from . import app, progress
-from .common import WRITTEN, note, warn, wrote
+from .common import _ASSIGNMENT, FLAGS, WRITTEN, note, warn, wrote
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..pictures.animate import GifInfo
@@ -64,8 +64,8 @@ def fps_warning(fps: float | None, traj: Trajectory) -> None:
 
 def announce_gif(info: GifInfo) -> None:
     """One stderr line when the GIF has fewer frames than the run has rows, or plays faster than asked (and why)."""
-    if info.noteworthy:
-        note(info.describe())
+    if info.noteworthy:  # the library names its parameters (max_frames=500); here they are flags
+        note(_ASSIGNMENT.sub(lambda m: f"{FLAGS[m.group(1)]} {m.group(2)}", info.describe()))
 
 
 def _load(csv: str, robot: str):  # type: ignore[no-untyped-def]

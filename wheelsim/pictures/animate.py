@@ -134,7 +134,8 @@ class GifInfo:
         return self.subsampled or self.speed_note is not None or self.enlarged > 1.0
 
     def describe(self) -> str:
-        """One line for stderr, e.g. 'GIF: 2001 states subsampled to 500 frames (50.0 fps; --max-frames 500)'."""
+        """One line, e.g. 'GIF: 2001 states subsampled to 500 frames (50.0 fps; max_frames=500)', in the
+        API's words (the command line says --max-frames 500)."""
         if not self.subsampled:
             text = f"GIF: {self.frames} frames at {self.fps:.3g} fps, {self.duration:g} s"
         else:
@@ -189,8 +190,8 @@ def plan_frames(t: np.ndarray, fps: float | None = None, max_frames: int = DEFAU
     total = int(round(100.0 * T / speed))
     limits = {"every row": states}
     if fps is not None:
-        limits[f"--fps {fps:g}"] = int(min(math.floor(T * fps + 1e-9) + 1, HARD_MAX_FRAMES + 1))
-    limits[f"--max-frames {max_frames}"] = int(max_frames)
+        limits[f"fps={fps:g}"] = int(min(math.floor(T * fps + 1e-9) + 1, HARD_MAX_FRAMES + 1))
+    limits[f"max_frames={max_frames}"] = int(max_frames)
     limits[f"{MAX_FPS:g} fps cap"] = max(1, total // 2)
     reason = min(limits, key=lambda k: (limits[k], k != "every row"))
     frames = max(1, min(limits.values()))
@@ -350,7 +351,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     plot.check_drawable(traj, path)
     T = traj.duration
     played = auto_speed(T) if speed is None else float(speed)
-    note = None if speed is not None or played == 1.0 else f"as the run is longer than {REAL_TIME_MAX:g} s (--speed 1: real time)"
+    note = None if speed is not None or played == 1.0 else f"as the run is longer than {REAL_TIME_MAX:g} s (speed=1: real time)"
     plan = plan_frames(traj.t, fps, max_frames, played)
     fp = draw.footprint(robot)
     rows = plan.rows
