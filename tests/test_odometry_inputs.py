@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.cli_helpers import ROBOTS, run_main
+from tests.cli_helpers import ROBOTS, ROOT, run_main
 from wheelsim.errors import ErrorFileError, LogFileError
 from wheelsim.model.robotfile import load_robot
 from wheelsim.odometry.errorfile import load_errors, parse_errors
@@ -189,3 +189,34 @@ def test_shipped_error_files_fit_their_robots(errors: str, robot: str) -> None:
     model = load_errors(ROBOTS.parent / "errors" / errors)
     tol = model.resolve(load_robot(ROBOTS / robot))
     assert tol.bias.any() or tol.sigma.any()
+
+
+def test_a_directory_given_as_a_log_or_error_file_is_named_in_good_english(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    folder = tmp_path / "d"
+    folder.mkdir()
+    code, out, err = run_main(["odometry", str(ROBOTS / "differential.yaml"), "--log", str(folder)], capsys)
+    assert_refused(code, out, err, "is a directory, not an encoder log")
+    code, out, err = run_main(["drift", str(ROBOTS / "differential.yaml"), "--errors", str(folder), "--omega", "1,1",
+                               "--runs", "5"], capsys)
+    assert_refused(code, out, err, "is a directory, not an error file")
+
+
+def test_a_bad_seed_is_said_as_the_flag(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_main(["drift", str(ROBOTS / "differential.yaml"), "--errors",
+                               str(ROOT / "errors" / "differential_radius.yaml"), "--omega", "1,1", "--runs", "5",
+                               "--seed", "-5", "--out", str(tmp_path)], capsys)
+    assert_refused(code, out, err, "--seed: -5 is outside")
+
+
+def test_a_path_with_a_nul_character_is_refused_by_every_reader() -> None:
+    import wheelsim
+    from wheelsim.errors import PathFileError, ScheduleError, TrajectoryFileError
+    from wheelsim.follow.path import load_path
+    from wheelsim.simulation.schedule_files import load_schedule
+
+    robot = load_robot(ROBOTS / "differential.yaml")
+    for read, error in ((lambda p: read_log(p, robot), LogFileError), (load_path, PathFileError),
+                        (load_schedule, ScheduleError), (wheelsim.read_csv, TrajectoryFileError)):
+        with pytest.raises(error, match="NUL"):
+            read("bad\0name.csv")

@@ -530,3 +530,12 @@ def test_pictures_into_a_device_and_a_fifo(tmp_path: Path, capsys: pytest.Captur
     assert code == 0, err
     assert got and got[0].startswith(b"\x89PNG\r\n\x1a\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe", "pipe-limits.png", "r.csv"]
+
+
+def test_an_out_folder_that_is_a_dangling_symlink_is_named_as_one(tmp_path: Path,
+                                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "out").symlink_to(tmp_path / "gone")
+    code, out, err = run_main(["run", str(ROBOTS / "mecanum.yaml"), "--omega", "1,1,1,1", "--out",
+                               str(tmp_path / "out")], capsys)
+    assert code == 1 and "is a symlink to" in err and "which does not exist" in err and "File exists" not in err
+    assert not (tmp_path / "gone").exists()

@@ -103,7 +103,7 @@ FLAGS = {
     "duration": "--duration", "dt": "--dt", "initial": "--initial", "integrator": "--integrator",
     "method": "--integrator", "interp": "--interp", "fps": "--fps", "max_frames": "--max-frames",
     "runs": "--runs", "workers": "--workers", "scheduler": "--scheduler", "side": "--side", "speed": "--speed",
-    "turn_rate": "--turn-rate", "fit": "--fit", "ticks_per_rev": "--ticks-per-rev", "counter_bits": "--counter-bits",
+    "turn_rate": "--turn-rate", "fit": "--fit", "seed": "--seed", "ticks_per_rev": "--ticks-per-rev", "counter_bits": "--counter-bits",
 }
 """The library's parameter names and the command-line flags that set them."""
 _ASSIGNMENT = re.compile(r"\b(" + "|".join(FLAGS) + r")=(\S+?)(?=[\s,;)]|$)")

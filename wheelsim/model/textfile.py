@@ -25,6 +25,9 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     source = os.fspath(path)
     if not source:
         raise error(f"no {what} given: the path is empty", source="''")
+    a = "an" if what[:1] in "aeiou" else "a"
+    if "\0" in source:
+        raise error("a path cannot contain a NUL character", source=repr(source))
     try:
         st = os.stat(source)
     except FileNotFoundError:
@@ -32,9 +35,9 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     except OSError as exc:
         raise error(f"cannot read: {exc.strerror}", source=source) from None
     if stat.S_ISDIR(st.st_mode):
-        raise error(f"is a directory, not a {what}", source=source)
+        raise error(f"is a directory, not {a} {what}", source=source)
     if not stat.S_ISREG(st.st_mode):
-        raise error(f"is not a regular file (a pipe, device or socket), not a {what}", source=source)
+        raise error(f"is not a regular file (a pipe, device or socket), not {a} {what}", source=source)
     if st.st_size > limit:  # refused before reading: a log can be large, and this one is larger
         raise error(f"file is larger than {_size(limit)}" + (f"; {note}" if note else ""), source=source)
     try:
@@ -45,7 +48,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     if len(raw) > limit:  # grew while being read
         raise error(f"file is larger than {_size(limit)}" + (f"; {note}" if note else ""), source=source)
     if b"\0" in raw:
-        raise error(f"binary data, not a {what} (text)", source=source)
+        raise error(f"binary data, not {a} {what} (text)", source=source)
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

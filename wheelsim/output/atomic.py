@@ -50,6 +50,9 @@ def backup_name(pid: int | None = None) -> str:
 
 def prepare_dir(path: str) -> None:
     """Make sure ``path`` is (or can become) a writable directory."""
+    if os.path.islink(path) and not os.path.exists(path):
+        raise OutputError(f"is a symlink to {os.readlink(path)!r}, which does not exist", source=path,
+                          hint="create its target, or choose another output path")
     if os.path.exists(path) and not os.path.isdir(path):
         raise OutputError("exists and is not a directory", source=path, hint="choose another output path")
     try:
