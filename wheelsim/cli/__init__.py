@@ -137,11 +137,10 @@ def _say(text: str) -> None:
 
 
 def _written() -> list[str]:
-    """What this command put in place: every output set's committed paths, and what the
-    commands recorded themselves, once each in order."""
+    """What this command put in place: every output set's committed paths, once each in order."""
     outputset = sys.modules.get("wheelsim.output.outputset")  # not loaded: no set was committed
     committed: list[str] = outputset.COMMITTED if outputset is not None else []
-    return list(dict.fromkeys([*committed, *common.WRITTEN]))
+    return list(dict.fromkeys(committed))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -158,7 +157,6 @@ def main(argv: list[str] | None = None) -> None:
     _STOPPING.clear()
     for sig in INTERRUPTS:
         signal.signal(sig, _interrupted)
-    common.WRITTEN.clear()
     outputset = sys.modules.get("wheelsim.output.outputset")
     if outputset is not None:  # an earlier command in this process (a test, a caller of main)
         outputset.COMMITTED.clear()

@@ -12,7 +12,7 @@ from ..model.textfile import read_text
 from ..output.outputset import OutputSet
 from ..output.table import write_text
 from . import app
-from .common import WRITTEN, wrote
+from .common import wrote
 
 EXPORT_TARGETS = ("ros2",)
 
@@ -125,5 +125,5 @@ def _commit(outs: OutputSet, key: str, text: str) -> None:
     """Write ``text`` as the set's one output and put it in place (as ``run`` does its set)."""
     with outs:
         write_text(outs.temp(key), text)
-        WRITTEN.extend(outs.commit().values())
+        outs.commit()
     wrote(list(outs.targets.values()), outs.replaced)

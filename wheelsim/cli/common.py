@@ -14,8 +14,6 @@ import numpy as np
 from ..errors import OptionError, WheelsimError
 from ..model import textfile
 
-WRITTEN: list[str] = []
-"""Files this command has put in place so far, so an interruption can say what was written."""
 QUIET = [False]
 """--quiet: no ``wrote:`` lines, notes or progress (results, warnings and errors still print)."""
 

@@ -18,7 +18,7 @@ from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
-from .common import WRITTEN, echo, echo_json, parse_floats, wrote
+from .common import echo, echo_json, parse_floats, wrote
 from .run_command import plan_outputs, summary_dict, summary_text, write_outputs
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/differential.yaml.",
@@ -191,7 +191,6 @@ def drift(
                             result.predicted, m.final_truth)
         write_text(outs.temp("json"), json.dumps(summary, indent=2, allow_nan=False) + "\n")
         outs.commit()
-    WRITTEN.extend(paths.values())
     if json_out:
         echo_json(summary)
         return
@@ -226,7 +225,7 @@ def _write_robot(outs: OutputSet | None, text: str) -> None:
         return
     with outs:
         write_text(outs.temp("written robot"), text)
-        WRITTEN.extend(outs.commit().values())
+        outs.commit()
 
 
 @app.command()

@@ -17,7 +17,7 @@ import typer
 from ..errors import OptionError
 from ..output.outputset import OutputSet
 from . import app, progress
-from .common import _ASSIGNMENT, FLAGS, WRITTEN, note, warn, wrote
+from .common import _ASSIGNMENT, FLAGS, note, warn, wrote
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..pictures.animate import GifInfo
@@ -115,7 +115,6 @@ def plot_command(
             with progress.phase("HTML"):
                 write_html(traj, bot, outs.temp("html"))
         written = outs.commit()
-        WRITTEN.extend(written.values())
     wrote(list(written.values()), outs.replaced)
 
 
@@ -155,6 +154,6 @@ def animate_command(
     with outs:
         info = write_gif(traj, bot, outs.temp("gif"), fps=fps, max_frames=max_frames, size=dims,
                          progress=gif_progress(), speed=speed)
-        WRITTEN.extend(outs.commit().values())
+        outs.commit()
     announce_gif(info)
     wrote([path], outs.replaced)

@@ -16,7 +16,7 @@ from ..model.robot import WheelKind
 from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
 from . import app, report
-from .common import WRITTEN, echo, echo_json, parse_floats, warn, wrote
+from .common import echo, echo_json, parse_floats, warn, wrote
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/mecanum.yaml.", show_default=False)]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of text.")]
@@ -157,7 +157,6 @@ def info(
 
                 write_limits_png(rob, ts, ext, outs.temp("limits PNG"), length=kin.length)
             written = outs.commit()
-            WRITTEN.extend(written.values())
         wrote(list(written.values()), outs.replaced, to_stderr=json_out)
     an = analyze(kin)
     if json_out:

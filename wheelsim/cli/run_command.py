@@ -26,7 +26,7 @@ from ..output.budget import check_run, parse_size, run_columns
 from ..output.outputset import OutputSet
 from ..simulation.timegrid import DEFAULT_DURATION
 from . import app, background, progress, report
-from .common import WRITTEN, echo, echo_json, parse_floats, warn, wrote
+from .common import echo, echo_json, parse_floats, warn, wrote
 
 if TYPE_CHECKING:  # the simulator is imported when a run starts, so `wheelsim matrix` starts fast
     from ..simulation.trajectory import Trajectory
@@ -271,7 +271,6 @@ def write_outputs(outputs: list[Output], outs: OutputSet, traj: Trajectory, rob:
             for item in outputs:
                 item.write(traj, rob, temps[item.key])
         files.update(outs.commit())
-    WRITTEN.extend(path for path in files.values() if path)
     return files
 
 
