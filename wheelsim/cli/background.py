@@ -130,15 +130,21 @@ PICTURE_MMAP_THRESHOLD = 1 << 20
 and faulted in afresh every frame), at 1 MiB nothing measurable, for the same memory."""
 
 
-def _malloc(name: str, *args: int) -> None:
-    """Call the C library's ``name(*args)`` if it has one (glibc: ``malloc_trim``, ``mallopt``)."""
+def _libc(name: str) -> Callable[..., int] | None:
+    """The C library's function ``name``, or None where it has none (glibc has ``malloc_trim``,
+    ``mallopt``; Linux ``prctl``)."""
     import ctypes  # only for a run that forks: ``wheelsim matrix`` starts without it
 
     try:
         libc = ctypes.CDLL(None)  # this process's own symbols, the C library's among them
     except OSError:  # pragma: no cover - dlopen(NULL) fails on no POSIX system that forks
-        return
-    function = getattr(libc, name, None)
+        return None
+    return getattr(libc, name, None)
+
+
+def _malloc(name: str, *args: int) -> None:
+    """Call the C library's ``name(*args)`` if it has one."""
+    function = _libc(name)
     if function is not None:
         function(*args)
 
@@ -167,13 +173,7 @@ def _die_with(parent: int) -> None:
     files never to be committed. Elsewhere (no ``prctl``) nothing is done. The parent forks
     only when it runs a single thread (:func:`can_fork`), and the signal follows the thread.
     """
-    import ctypes  # loaded already: the parent called _malloc before forking
-
-    try:
-        libc = ctypes.CDLL(None)
-    except OSError:  # pragma: no cover - dlopen(NULL) fails on no POSIX system that forks
-        return
-    prctl = getattr(libc, "prctl", None)
+    prctl = _libc("prctl")
     if prctl is None or prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) != 0:
         return
     if os.getppid() != parent:  # the parent ended before prctl took effect: no signal will come

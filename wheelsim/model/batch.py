@@ -22,10 +22,10 @@ from .arrays import real_array
 from .robot import MAX_SIZE, MIN_SIZE, Robot, WheelArrays
 
 PARAMETERS = ("a", "theta", "dx", "dy", "phi")
+"""The per-wheel numbers a batch varies, in the order of :meth:`RobotBatch.of`'s keywords."""
 MAX_BATCH = 10_000_000
 """Most robots in one batch: 5 parameters of 4 wheels of so many robots are 1.6 GB already
 (the most runs a drift study takes, each block of 1000 its own batch)."""
-"""The per-wheel numbers a batch varies, in the order of :meth:`RobotBatch.of`'s keywords."""
 
 
 @dataclass(frozen=True, eq=False)

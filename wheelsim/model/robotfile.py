@@ -29,8 +29,6 @@ def load_robot(path: str | os.PathLike[str]) -> Robot:
     if isinstance(source, bytes):
         raise RobotFileError(f"expected the path of a robot file as text, got bytes {shown(source)}", source="path",
                              hint="decode it first: os.fsdecode(path)")
-    if "\0" in source:
-        raise RobotFileError("a path cannot hold a NUL character", source=shown(source, 60))
     return parse_robot(read_text(source, RobotFileError, "robot file"), source)
 
 

@@ -25,7 +25,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     source = os.fspath(path)
     if not source:
         raise error(f"no {what} given: the path is empty", source="''")
-    a = "an" if what[:1] in "aeiou" else "a"
+    a = article(what)
     if "\0" in source:
         raise error("a path cannot contain a NUL character", source=repr(source))
     try:
@@ -53,6 +53,11 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise error(f"not UTF-8 text (byte {exc.start})", source=source) from None
+
+
+def article(noun: str) -> str:
+    """'a' or 'an' before ``noun`` ("an error file", "a robot file")."""
+    return "an" if noun[:1].lower() in "aeiou" else "a"
 
 
 def _size(limit: int) -> str:

@@ -66,7 +66,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     """Read a small UTF-8 text file (at most MAX_BYTES), refusing what is missing, a
     directory, not a regular file, huge or binary. ``what`` names the file's role in messages
     ("robot file", "schedule")."""
-    return textfile.read_text(path, error, what, MAX_BYTES, note=f"{'an' if what[:1] in 'aeiou' else 'a'} {what} is a few KiB")
+    return textfile.read_text(path, error, what, MAX_BYTES, note=f"{textfile.article(what)} {what} is a few KiB")
 
 
 EMPTY_HINTS: dict[type[WheelsimError], str] = {

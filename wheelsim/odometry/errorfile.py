@@ -209,9 +209,9 @@ def load_errors(path: str | os.PathLike[str]) -> ErrorModel:
     if not isinstance(path, (str, os.PathLike)):
         raise ErrorFileError(f"expected the path of an error file, got {type(path).__name__}", source="errors")
     source = os.fspath(path)
-    if isinstance(source, bytes) or "\0" in source:
-        raise ErrorFileError("expected the path of an error file as text without NUL characters",
-                             source=shown(source, 60))
+    if isinstance(source, bytes):
+        raise ErrorFileError(f"expected the path of an error file as text, got bytes {shown(source)}", source="errors",
+                             hint="decode it first: os.fsdecode(path)")
     return parse_errors(read_text(source, ErrorFileError, "error file"), source)
 
 

@@ -29,6 +29,7 @@ import numpy as np
 from ..errors import KinematicsError, OptionError
 from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot
+from ..simulation.timegrid import count_text
 from .batchmotion import check_batchable
 from .drift import Study, drive_runs
 from .errorfile import Tolerances
@@ -86,7 +87,7 @@ def square_steps(robot: Robot, side: float, direction: int, speed: float, turn_r
         growth = {"side": side / 4.0, "speed": 0.4 / speed, "turn_rate": 0.5 / turn_rate, "dt": 0.01 / dt}
         blame = max(growth, key=lambda k: growth[k])
         total = 4 * (leg_steps + turn_steps)
-        count = f"{total:,.0f}" if total < 1e15 else f"{total:.3g}" if math.isfinite(total) else "more than 1e308"
+        count = count_text(total) if math.isfinite(total) else "more than 1e308"
         raise OptionError(f"a square of side {side:g} m at {speed:g} m/s, turning at {turn_rate:g} rad/s, takes "
                           f"{count} steps of dt {dt:g} s; at most {MAX_STEPS:,} are allowed", source=blame,
                           hint="a smaller side, a faster speed or turn rate, or a larger dt")

@@ -384,7 +384,7 @@ def write_gif(traj: Trajectory, robot: Robot, path: str | os.PathLike[str], *, f
     wheels = pix(draw.to_world(draw.wheel_polygons(fpd, a), poses, per_pose=True))                 # (F, n, 4, 2)
     stripes = pix(draw.to_world(draw.wheel_stripes(fpd, a), poses, per_pose=True))                 # (F, n, K, 2, 2)
     # tyres a few pixels wide: a slim spin arrow and no stripes, or nothing dark is left to see
-    narrow = bool(fp.n) and float(np.min(2 * fpd.half[:, 1])) / mpp < NARROW_TYRE_PX
+    narrow = draw.narrow_tyres(fpd, mpp, NARROW_TYRE_PX)
     arrows = pix(draw.to_world(draw.spin_arrows(fpd, signs, a, spread=0.35 if narrow else 0.7), poses,
                                per_pose=True))                                                       # (F, n, 3, 2)
     # The trail: the path decimated to a pixel (once, by the background), plus each frame's own pose.

@@ -220,6 +220,11 @@ def enlargement(fp: Footprint, metres_per_pixel: float, view_px: float, minimum_
     return max(1.0, min(minimum_px / small, 0.25 * view_px / large))
 
 
+def narrow_tyres(fp: Footprint, metres_per_pixel: float, limit_px: float) -> bool:
+    """Whether the narrowest tyre (its width) is drawn less than ``limit_px`` pixels wide."""
+    return bool(fp.n) and float(np.min(2 * fp.half[:, 1])) / metres_per_pixel < limit_px
+
+
 def wheel_pixels(fp: Footprint, metres_per_pixel: float) -> float:
     """Length in pixels of the smallest wheel (2a) at that scale."""
     return float(np.min(2 * fp.half[:, 0])) / metres_per_pixel if fp.n else float("inf")

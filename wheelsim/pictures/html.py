@@ -90,6 +90,7 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
         path_idx, breaks = decimate.path_pieces(traj.pose[:, :2], PATH_VIEW_PX / span, tol, box)
     # the points with a null after each one whose segment is not drawn (the page lifts the pen there)
     gaps = np.r_[0, np.cumsum(breaks), int(breaks.sum())]  # breaks after the points before index j
+    trail = np.searchsorted(path_idx, rows, side="right")
     path_points: list[object] = list(_round(traj.pose[path_idx, :2], 7))
     for i in np.flatnonzero(breaks)[::-1]:
         path_points.insert(int(i) + 1, None)
@@ -150,7 +151,7 @@ def page_data(traj: Trajectory, robot: Robot, theta: np.ndarray | None = None,
             "skid": draw.skidding(robot, traj, rows).astype(int).tolist(),
             # how many path points lie at or before each frame's row: the trail so far
             # (entries of "path", its nulls included; past the null when the robot is on a retraced stretch)
-            "trail": (lambda j: (j + gaps[j]).tolist())(np.searchsorted(path_idx, rows, side="right")),
+            "trail": (trail + gaps[trail]).tolist(),
         },
         "path": path_points,
         "path_tol_px": 0.0 if tol == plot.PATH_TOL_PX else (tol + decimate.RETRACE_BOUND) * 560.0 / PATH_VIEW_PX,

@@ -545,7 +545,7 @@ def _figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int], theta: np
         _draw_footprint(ax, fp_draw, traj.pose[g], theta=angles[at[int(g)]], signs=None, skid=None, style="ghost",
                         zorder=2, lw=lw)
     _draw_footprint(ax, fp_draw, traj.pose[0], theta=angles[0], signs=None, skid=None, style="start", zorder=3, lw=lw)
-    narrow = bool(fp.n) and float(np.min(2 * fp_draw.half[:, 1])) / mpp < NARROW_TYRE_PX
+    narrow = draw.narrow_tyres(fp_draw, mpp, NARROW_TYRE_PX)
     _draw_footprint(ax, fp_draw, traj.pose[-1], theta=angles[-1], signs=signs_end, skid=skid_end, style="end",
                     narrow=narrow,
                     zorder=4, lw=lw)

@@ -33,7 +33,7 @@ from .integrate import METHODS, arc, integrate, integrate_constant
 from .limiting import limit_commands
 from .plan import Plan, extend, make_plan, resolve
 from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
-from .timegrid import DEFAULT_DURATION, check_dt, grid_times, step_count
+from .timegrid import DEFAULT_DT, DEFAULT_DURATION, check_dt, grid_times, step_count
 from .trajectory import Trajectory
 
 
@@ -45,7 +45,7 @@ def simulate(
     twist: Any = None,
     schedule: SegmentSchedule | TableSchedule | str | os.PathLike[str] | None = None,
     duration: float | None = None,
-    dt: float = 0.1,
+    dt: float = DEFAULT_DT,
     initial: Any = (0.0, 0.0, 0.0),
     integrator: str | None = None,
     interp: str | None = None,

@@ -40,7 +40,7 @@ def _num(x: float) -> str:
     return text if float(text) == x else repr(x)
 
 
-def _count(x: float) -> str:
+def count_text(x: float) -> str:
     """A step count for a message: digits with commas, or 1.2e+301 for one too long to read."""
     return f"{x:,.0f}" if x < 1e15 else f"{x:.3g}"
 
@@ -64,7 +64,7 @@ def step_count(duration: float, dt: float) -> int:
         # duration's fault, --dt 1e-300 the step's.
         blame = "duration" if total / DEFAULT_DURATION >= DEFAULT_DT / step else "dt"
         asked = (f"duration {total:g} s / dt {step:g} s overflows" if not math.isfinite(ratio) else
-                 f"duration {total:g} s at dt {step:g} s asks for {_count(ratio)} steps")
+                 f"duration {total:g} s at dt {step:g} s asks for {count_text(ratio)} steps")
         raise OptionError(f"{asked}; at most {MAX_STEPS:,} steps are allowed", source=blame,
                           hint="use a larger dt or a shorter duration")
     steps = round(ratio)
