@@ -49,6 +49,7 @@ from wheelsim.odometry.batchmotion import forward_maps  # noqa: E402
 from wheelsim.odometry.distribute import INSTALL_HINT, run_study  # noqa: E402
 from wheelsim.odometry.drift import Study, blocks_of, sub_batch  # noqa: E402
 from wheelsim.odometry.errorfile import parse_errors  # noqa: E402
+from wheelsim.odometry.normals import Normals  # noqa: E402
 from wheelsim.odometry.perturb import draw_block  # noqa: E402
 from wheelsim.simulation.integrate import integrate  # noqa: E402
 from wheelsim.simulation.simulator import simulate  # noqa: E402
@@ -117,14 +118,15 @@ def main() -> None:
 
     sub, n = sub_batch(study), dphi.shape[1]
     slip_buf, enc_buf = np.empty((sub, n, args.steps)), np.empty((sub, n, args.steps + 1))
+    normals = Normals(enc_buf.size)
 
     def draws_alone() -> None:
         """The study's four normal draws per run-step (slip and encoder, two wheels), nothing else."""
         rng = np.random.default_rng(1)
         for _, size in blocks_of(args.runs):
             for r0 in range(0, size, sub):
-                rng.standard_normal(out=slip_buf[:min(sub, size - r0)])
-                rng.standard_normal(out=enc_buf[:min(sub, size - r0)])
+                normals.fill(rng, slip_buf[:min(sub, size - r0)])
+                normals.fill(rng, enc_buf[:min(sub, size - r0)])
 
     # interleaved, so that a ratio compares runs made under the same load
     t = best_of({"drift": lambda: run_study(study, args.runs), "batch": batch_alone, "core": core_batch,

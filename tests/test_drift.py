@@ -23,6 +23,7 @@ from wheelsim import simulate
 from wheelsim.model.robotfile import load_robot, parse_robot
 from wheelsim.odometry.drift import Study, blocks_of, combine, run_blocks, sub_batch
 from wheelsim.odometry.errorfile import parse_errors
+from wheelsim.odometry.normals import Normals
 from wheelsim.odometry.perturb import ENCODERS, SLIP, generator, perturb
 from wheelsim.odometry.propagate import predicted_covariance
 
@@ -113,8 +114,11 @@ def test_every_run_is_its_true_robot_simulated_alone() -> None:
     assert runs % sub_batch(study) != 0 and runs > sub_batch(study)   # several sub-batches, the last one short
     m = combine(run_blocks(study, blocks_of(runs)))
     true_robots = perturb(DIFF, tol, runs, seed)
-    slip = generator(seed, 0, SLIP).standard_normal((runs, 2, steps))      # run by run, wheel by wheel
-    enc = generator(seed, 0, ENCODERS).standard_normal((runs, 2, steps + 1))
+    # the documented draws (wheelsim.odometry.normals, tested against N(0, 1) on its own), run by run,
+    # wheel by wheel, from each block's streams
+    slip, enc = np.empty((runs, 2, steps)), np.empty((runs, 2, steps + 1))
+    Normals(slip.size).fill(generator(seed, 0, SLIP), slip)
+    Normals(enc.size).fill(generator(seed, 0, ENCODERS), enc)
     tick = 2 * math.pi / 512
     angle = np.vstack([np.zeros((1, 2)), np.cumsum(dphi, axis=0)]).T      # (2, N+1) rad
     truth, odometry = np.empty((runs, steps + 1, 3)), np.empty((runs, steps + 1, 3))

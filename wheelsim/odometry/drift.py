@@ -32,6 +32,7 @@ from ..model.robot import Robot
 from ..simulation.integrate import CHUNK, integrate
 from .batchmotion import forward_maps
 from .errorfile import Tolerances
+from .normals import Normals
 from .perturb import BLOCK, ENCODERS, SLIP, block_sizes, draw_block, generator, nominal
 
 SUB_ELEMENTS = CHUNK // 2
@@ -152,6 +153,7 @@ class _Runs:
             rows = np.broadcast_to(twist.transpose(0, 2, 1), (size, steps, 3))
             self.shared = integrate(rows, 1.0, study.initial)[:1]           # (1, N+1, 3)
         self.slip = np.empty((size, n, steps)) if self.slip_scale is not None else None
+        self.normals = Normals(size * n * (steps + 1))
         self.twist = np.zeros((2 * size if self.noisy else size, 3, steps))
         self.tmp = np.empty((size, steps + 1))
         self.error = np.empty((3, size, steps + 1))
@@ -168,7 +170,7 @@ class _Runs:
         twist = self.twist
         if self.slip is not None and self.slip_scale is not None:
             rolled = self.slip[:m]
-            slip_rng.standard_normal(out=rolled)
+            self.normals.fill(slip_rng, rolled)
             rolled *= self.slip_scale
             rolled *= (1.0 / np.sqrt(params[:, 0][:, self.driven]))[:, :, None]
             rolled += self.dphi_t
@@ -177,7 +179,7 @@ class _Runs:
         np.matmul(W, rolled, out=twist[:m])                              # true body displacements
         if self.noisy:
             ticks, read = self.enc[:m], self.read[:m]
-            enc_rng.standard_normal(out=ticks)
+            self.normals.fill(enc_rng, ticks)
             ticks *= self.study.tol.noise
             ticks += self.angle
             np.floor(ticks, out=ticks)
