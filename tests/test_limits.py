@@ -26,6 +26,7 @@ from wheelsim.kinematics.limits import (
     extent,
     polytope_vertices,
     slew,
+    slew_step,
     slice_polygon,
     turning_radius,
     twist_set,
@@ -360,6 +361,96 @@ def test_slew_ramps_at_max_accel_and_matches_the_step_recurrence() -> None:
         prev = prev + np.clip(cmd[k] - prev, -limit * 0.05, limit * 0.05)
         assert fast[k] == pytest.approx(prev, abs=1e-12)
     assert fast[:, 2].tolist() == cmd[:, 2].tolist()  # no limit: the command itself
+
+
+@st.composite
+def slew_commands(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(commands (N, n), max_accel (n,), start (n,)) at dt 0.1, each wheel's command a chain of
+    segments of mixed kinds: held steps, ramps slower and faster than d = max_accel dt (and at
+    exactly d), white noise of amplitude below d/2 (steps under d: tracked) and above d, and
+    jumps that turn back before the wheel has got there (a sign flip while lagging)."""
+    n = draw(st.integers(1, 3))
+    accel = np.array([draw(st.sampled_from([0.5, 3.0, 10.0, 25.0, math.inf])) for _ in range(n)])
+    start = np.array([draw(st.sampled_from([0.0, 0.0, 7.5, -3.25])) for _ in range(n)])
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    columns = []
+    for j in range(n):
+        d = accel[j] * 0.1 if math.isfinite(accel[j]) else 1.0
+        value, parts = float(start[j]), []
+        for _ in range(draw(st.integers(1, 6))):
+            kind = draw(st.sampled_from(["step", "ramp", "noise", "flip"]))
+            length = draw(st.integers(1, 60))
+            if kind == "step":
+                value = draw(st.floats(-40, 40))
+                part = np.full(length, value)
+            elif kind == "ramp":
+                slope = draw(st.sampled_from([0.3, 0.9, 1.0, 1.2, 4.0])) * d * draw(st.sampled_from([1.0, -1.0]))
+                part = value + slope * np.arange(1, length + 1)
+            elif kind == "noise":
+                amplitude = draw(st.sampled_from([0.05, 0.45, 0.8, 3.0])) * d
+                part = value + rng.uniform(-amplitude, amplitude, length)
+            else:
+                far = draw(st.floats(5, 30)) * d
+                away = draw(st.integers(1, 4))  # fewer steps than the 5+ the wheel needs to get there
+                part = np.concatenate([np.full(away, value + far), np.full(length, value - far)])
+            parts.append(part)
+            value = float(part[-1])
+        columns.append(np.concatenate(parts))
+    steps = max(len(c) for c in columns)
+    cmd = np.stack([np.concatenate([c, np.full(steps - len(c), c[-1])]) for c in columns], axis=1)
+    return cmd, accel, start
+
+
+def test_slew_is_the_step_recurrence_on_mixed_commands() -> None:
+    """Both evaluations of slew (per run, per lag episode) and the automatic choice, against a
+    plain loop of slew_step (the second method), on random commands of mixed kinds.
+
+    Tolerance: the loop rounds about once a step (prev +- d, or the gap that decides), each
+    closed-form ramp value twice (steps * d, then base +); the recurrence is 1-Lipschitz in the
+    previous speed and continuous where it switches (|gap| = d), so round-off does not grow
+    and the two stay within the sum of their roundings, <= 4 N eps M (M = the largest |speed|);
+    8 N eps M is asserted. Where the loop is on the command with a margin wider than that, the
+    speed must be the command bit for bit.
+    """
+    eps = np.finfo(float).eps
+    seen = {"tracks": 0, "lags": 0, "back": 0, "flips": 0}
+
+    @settings(max_examples=150, deadline=None, derandomize=True, database=None)
+    @given(slew_commands())
+    def one(case: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+        cmd, accel, start = case
+        limit = accel * 0.1
+        ref = np.empty_like(cmd)
+        gaps = np.empty_like(cmd)
+        prev = start.copy()
+        for k in range(len(cmd)):
+            gaps[k] = cmd[k] - prev
+            prev = slew_step(prev, cmd[k], limit)
+            ref[k] = prev
+        tol = 8 * len(cmd) * eps * max(float(np.abs(cmd).max()), float(np.abs(start).max()), 1.0)
+        sure = np.abs(gaps) <= limit - 2 * tol  # on the command, whatever the round-off
+        for method in ("runs", "episodes", "auto"):
+            out = slew(cmd, 0.1, accel, start=start, method=method)  # type: ignore[arg-type]
+            assert out.shape == cmd.shape
+            assert np.abs(out - ref).max() <= tol, (method, np.abs(out - ref).max(), tol)
+            assert np.array_equal(out[sure], cmd[sure]), method
+        lag = np.abs(gaps) > limit + 2 * tol
+        seen["tracks"] += bool(sure.any())
+        seen["lags"] += bool(lag.any())
+        seen["back"] += bool((lag[:-1] & sure[1:]).any())  # a lag that ends on the command
+        direction = np.sign(gaps) * lag
+        seen["flips"] += bool((direction[:-1] * direction[1:] < 0).any())  # lagging, then lagging the other way
+
+    one()
+    # both paths of the episode evaluation are reached, often: on the command and ramping
+    assert seen["tracks"] >= 110 and seen["lags"] >= 90, seen
+    assert seen["back"] >= 70 and seen["flips"] >= 50, seen
+
+
+def test_slew_step_is_one_step_of_slew() -> None:
+    # d = 0.5: within reach -> the command exactly; beyond -> previous +- d
+    out = slew_step(np.array([1.0, 1.0, 1.0, 1.0]), np.array([1.3, 0.5, 4.0, -2.0]), np.array([0.5, 0.5, 0.5, 0.5]))
+    assert out.tolist() == [1.3, 0.5, 1.5, 0.5]
 
 
 # ---- command line ---------------------------------------------------------------------------

@@ -26,10 +26,11 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from .drive import Drive
 from .jacobian import AXES, RANK_TOL, Kinematics, contact_rows
 
@@ -59,9 +60,16 @@ class Limits:
 
     @classmethod
     def of(cls, robot: Robot) -> Limits:
+        """The limits of ``robot``'s wheels, in file order within each group.
+
+        The driven wheels (castors never are) give ``wheels``, ``max_speed`` (rad/s) and
+        ``max_accel`` (rad/s^2), the steered wheels ``steer_wheels``, ``max_steer`` (rad) and
+        ``max_steer_rate`` (rad/s): the file's ``angle_unit`` (degrees or radians, and per
+        second) converted to radians. A limit the file leaves out is inf.
+        """
         scale = math.radians(1.0) if robot.angle_unit == "deg" else 1.0
-        driven = [w for w in robot.wheels if w.driven and w.type != "castor"]
-        steered = [w for w in robot.wheels if w.type == "steered"]
+        driven = [w for w in robot.wheels if w.driven and w.type.can_drive]
+        steered = [w for w in robot.wheels if w.type is WheelKind.STEERED]
 
         def arr(values: list[float | None], k: float = 1.0) -> np.ndarray:
             return np.array([math.inf if v is None else v * k for v in values], dtype=float)
@@ -127,25 +135,64 @@ def clip_speeds(omega: np.ndarray, max_speed: np.ndarray) -> tuple[np.ndarray, n
     return clipped, clipped != w
 
 
-def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
+def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarray | None = None,
+         method: Literal["auto", "runs", "episodes"] = "auto") -> np.ndarray:
     """Wheel speeds (N, n) that follow per-step commands (N, n) at no more than max_accel.
 
     Row k is the speed held over step k: ``omega_k = omega_{k-1} + clip(cmd_k - omega_{k-1},
-    -max_accel dt, max_accel dt)`` with ``omega_{-1} = start`` (default: at rest, zeros).
+    -max_accel dt, max_accel dt)`` with ``omega_{-1} = start`` (default: at rest, zeros), each
+    wheel (column) on its own. Units: rad/s and rad/s^2 (or rad and rad/s for steering), dt in s.
 
-    The recurrence is evaluated once per run of equal command rows, not once per step:
-    within a run the speed ramps linearly to the command and then holds it, a closed form
-    over all of the run's rows at once. A schedule of S constant segments costs S array
-    operations; commands that change every step (interpolated CSV schedules, controllers)
-    cost one small operation per step, which is the recurrence itself.
+    Where the wheel is on its command the speed is exactly the command (bit for bit); where it
+    lags, it ramps at full rate, ``base + sign * steps * max_accel dt`` counted from the speed
+    where the ramp (or its run of equal commands) began: a product, never a sum repeated per
+    step, so it differs from the recurrence by round-off only. Two evaluations give these
+    values, and the one with fewer Python iterations is picked per call:
+
+    - per run of equal command rows (:func:`_slew_runs`): one closed-form ramp-and-hold
+      over all wheels at once; S constant segments cost S array operations;
+    - per lag episode of each wheel (:func:`_slew_episodes`): commands that change every
+      step (interpolated CSV schedules, per-step omega) cost array work over the steps and a
+      Python iteration only where a wheel falls behind its command, not once per step.
+
+    ``method="auto"`` picks the second when the command rows change more often than the
+    wheels can fall behind (a step bigger than max_accel dt, or a first command out of reach
+    of ``start``); ``"runs"`` or ``"episodes"`` forces one (the tests compare both with the
+    step recurrence). Both give the same speeds up to round-off of the ramps. Only commands
+    the wheels lag behind at almost every step (noise bigger than max_accel dt) still cost a
+    Python iteration a step.
     """
     cmd = np.asarray(command, dtype=float)
     n_steps, n = cmd.shape
-    rate = np.asarray(max_accel, dtype=float) * float(dt)
-    current = np.zeros(n) if start is None else np.asarray(start, dtype=float).copy()
-    out = np.empty_like(cmd)
+    rate = np.broadcast_to(np.asarray(max_accel, dtype=float) * float(dt), (n,))
+    current = np.zeros(n) if start is None else np.broadcast_to(np.asarray(start, dtype=float), (n,)).copy()
     if n_steps == 0:
-        return out
+        return np.empty_like(cmd)
+    runs = 1 + int(np.count_nonzero(np.any(cmd[1:] != cmd[:-1], axis=1)))
+    if method == "runs" or (method == "auto" and runs <= n):
+        return _slew_runs(cmd, rate, current)
+    columns = np.ascontiguousarray(cmd.T)
+    # a wheel on its command can only fall behind where the command moves by more than a step
+    # allows; each such row starts at most one lag episode (or turns one back), so their count
+    # bounds the episodes' Python iterations
+    with np.errstate(invalid="ignore"):
+        jumps = np.abs(np.diff(columns, axis=1)) > rate[:, None]
+        behind = ~(np.abs(columns[:, 0] - current) <= rate)
+    episodes = int(np.count_nonzero(jumps)) + int(np.count_nonzero(behind))
+    if method == "auto" and runs <= episodes:
+        return _slew_runs(cmd, rate, current)
+    return _slew_episodes(columns, rate, current, jumps)
+
+
+def _slew_runs(cmd: np.ndarray, rate: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """:func:`slew` evaluated once per run of equal command rows (N, n), all wheels at once.
+
+    Within a run the speed ramps linearly from the run's first speed to the command and then
+    holds it; ``rate`` (n,) is max_accel dt, ``current`` (n,) the speed before row 0.
+    """
+    n_steps = len(cmd)
+    out = np.empty_like(cmd)
+    current = current.copy()
     change = np.flatnonzero(np.any(cmd[1:] != cmd[:-1], axis=1)) + 1
     bounds = np.concatenate([[0], change, [n_steps]])
     for k0, k1 in zip(bounds[:-1], bounds[1:]):
@@ -161,9 +208,74 @@ def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarra
     return out
 
 
+FIRST_WINDOW = 64
+"""Steps a lag episode's end is first looked for in; the window doubles until it is found."""
+
+
+def _slew_episodes(columns: np.ndarray, rate: np.ndarray, current: np.ndarray, jumps: np.ndarray) -> np.ndarray:
+    """:func:`slew` evaluated once per lag episode of each wheel; returns (N, n).
+
+    ``columns`` (n, N) are the commands wheel by wheel, ``rate`` (n,) max_accel dt,
+    ``current`` (n,) the speeds before step 0, ``jumps`` (n, N - 1) where a command moves by
+    more than ``rate`` from one step to the next.
+    """
+    out = columns.copy()  # a wheel on its command is its command, bit for bit
+    for c in range(len(columns)):
+        if np.isinf(rate[c]):
+            continue
+        _lag_episodes(columns[c], float(rate[c]), float(current[c]), np.flatnonzero(jumps[c]) + 1, out[c])
+    return np.ascontiguousarray(out.T)
+
+
+def _lag_episodes(x: np.ndarray, d: float, y0: float, jumps: np.ndarray, y: np.ndarray) -> None:
+    """Write into ``y`` (a copy of the commands ``x`` (N,)) the ramps of one wheel's lag episodes.
+
+    On its command (y_{k-1} = x_{k-1}) the wheel stays on it, y_k = x_k, until the next step
+    k in ``jumps`` (|x_k - x_{k-1}| > d). From there it ramps, y_j = base + s d (j - k + 1)
+    with base = y_{k-1} and s = sign(x_k - base), up to the first j with
+    s (x_j - y_{j-1}) <= d: there either |x_j - y_{j-1}| <= d and y_j = x_j (back on the
+    command), or the command lies more than d the other way and a ramp in the other direction
+    starts at j. That j is searched for in windows of 64, 128, ... steps, so an episode costs
+    array work in proportion to its length. The start y_{-1} = y0 may open the first episode.
+    """
+    n_steps = len(x)
+    on: int | None = 0 if abs(x[0] - y0) <= d else None  # the wheel is on its command at step `on`
+    k, base = 0, y0  # else a ramp from speed `base` starts at step k
+    while True:
+        if on is not None:  # on the command: it stays there until the next jump
+            i = int(np.searchsorted(jumps, on + 1))
+            if i == len(jumps):
+                return
+            k, on = int(jumps[i]), None
+            base = float(x[k - 1])
+        sign = 1.0 if x[k] > base else -1.0
+        end, lo, width = n_steps, k + 1, FIRST_WINDOW
+        while lo < n_steps:
+            hi = min(n_steps, lo + width)
+            before = base + sign * (np.arange(lo - k, hi - k, dtype=float) * d)  # y_{j-1} on the ramp
+            stop = np.flatnonzero(sign * (x[lo:hi] - before) <= d)
+            if len(stop):
+                end = lo + int(stop[0])
+                break
+            lo, width = hi, 2 * width
+        y[k:end] = base + sign * (np.arange(1, end - k + 1, dtype=float) * d)
+        if end == n_steps:
+            return
+        last = base + sign * (float(end - k) * d)  # y_{end-1}, as written just above
+        if abs(x[end] - last) <= d:
+            on = end  # back on the command (y[end] is x[end] already)
+        else:
+            k, base = end, last  # the command lies the other way: the next ramp starts here
+
+
 def slew_step(previous: np.ndarray, command: np.ndarray, limit: np.ndarray) -> np.ndarray:
-    """One step of :func:`slew`: previous + clip(command - previous, -limit, limit) (limit = rate dt),
-    exactly the command once it is within reach."""
+    """One step of :func:`slew`: previous + clip(command - previous, -limit, limit), exactly the
+    command once it is within reach (limit = max_accel dt; rad/s, or rad for steering).
+
+    The library's own runs use :func:`slew` over whole arrays; this is the step-wise form for a
+    closed loop that decides each step's command from the last step's state (``follow``), and
+    the recurrence the tests compare :func:`slew` with. Shapes: (n,) or anything broadcasting.
+    """
     gap = command - previous
     return np.where(np.abs(gap) <= limit, command, previous + np.clip(gap, -limit, limit))
 
@@ -248,7 +360,7 @@ def twist_set(robot: Robot, kin: Kinematics | None = None) -> TwistSet:
     kin = Kinematics.of(robot) if kin is None else kin
     lim = Limits.of(robot)
     w = robot.arrays()
-    steered = np.array([k == "steered" for k in w.kind])
+    steered = w.steered
     driven = w.driven
     if not steered.any():
         # the twists inverse accepts: W M zeta = zeta (W M is not a projector for wheels that skid)
@@ -256,7 +368,7 @@ def twist_set(robot: Robot, kin: Kinematics | None = None) -> TwistSet:
         rows, speeds, names = kin.M, lim.max_speed, kin.wheels
     else:
         X, Y = contact_rows(w.theta, w.dx, w.dy)
-        fixed = np.array([k == "fixed" for k in w.kind])
+        fixed = w.mask(WheelKind.FIXED)
         nonsteered_driven = driven & ~steered
         # drivable: rolling rows of unsteered driven wheels, both contact rows of steered driven ones
         M_all = kin.M  # rows of the driven wheels in file order, at rest
