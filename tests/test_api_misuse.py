@@ -11,9 +11,13 @@ import pytest
 
 import wheelsim
 from wheelsim import Kinematics, WheelsimError, simulate
+from wheelsim.follow.path import load_path
+from wheelsim.odometry.errorfile import load_errors
+from wheelsim.odometry.logfile import read_log
 from wheelsim.odometry.study import drift
 from wheelsim.pictures.plot import write_layout_png
 from wheelsim.simulation.integrate import integrate
+from wheelsim.simulation.schedule_files import load_schedule
 
 R = wheelsim.parse_robot("""\
 name: m
@@ -95,6 +99,14 @@ CASES = [
     ("batch size 10**9", lambda: wheelsim.RobotBatch.of(R, 10**9), "size"),
     ("load_robot NUL", lambda: wheelsim.load_robot("robots/\0mecanum.yaml"), None),
     ("load_robot bytes", lambda: wheelsim.load_robot(b"robots/mecanum.yaml"), "path"),
+    ("load_robot int", lambda: wheelsim.load_robot(5), "path"),
+    ("load_errors bytes", lambda: load_errors(b"errors/differential_radius.yaml"), "errors"),
+    ("load_schedule bytes", lambda: load_schedule(b"schedules/mecanum_square.yaml"), "schedule"),
+    ("simulate schedule bytes", lambda: simulate(R, schedule=b"schedules/mecanum_square.yaml"), "schedule"),
+    ("load_path bytes", lambda: load_path(b"paths/figure8.csv"), "path"),
+    ("load_path None", lambda: load_path(None), "path"),
+    ("read_csv bytes", lambda: wheelsim.read_csv(b"run.csv"), "path"),
+    ("read_log bytes", lambda: read_log(b"log.csv", DIFF), "path"),
     ("parse_robot int", lambda: wheelsim.parse_robot(5), "text"),
     ("parse_robot bytes", lambda: wheelsim.parse_robot(b"name: x\n"), "text"),
     ("Kinematics of None", lambda: Kinematics.of(None), "robot"),

@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from ..errors import RobotFileError, WheelsimError, shown
 from .robot import Body, Robot, Skid, Wheel
+from .textfile import input_path
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
 _FIELDS: dict[str, set[str]] = {
@@ -23,12 +24,7 @@ _FIELDS: dict[str, set[str]] = {
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
     """Read and validate a robot file. Raises :class:`RobotFileError` naming file, field, line."""
-    if not isinstance(path, (str, os.PathLike)):
-        raise RobotFileError(f"expected the path of a robot file, got {type(path).__name__} {path!r:.40}", source="path")
-    source = os.fspath(path)
-    if isinstance(source, bytes):
-        raise RobotFileError(f"expected the path of a robot file as text, got bytes {shown(source)}", source="path",
-                             hint="decode it first: os.fsdecode(path)")
+    source = input_path(path, RobotFileError, "robot file")
     return parse_robot(read_text(source, RobotFileError, "robot file"), source)
 
 

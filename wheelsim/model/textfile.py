@@ -12,7 +12,20 @@ from __future__ import annotations
 import os
 import stat
 
-from ..errors import WheelsimError
+from ..errors import WheelsimError, shown
+
+
+def input_path(path: object, error: type[WheelsimError], what: str, param: str = "path") -> str:
+    """``path`` (str or os.PathLike) as the str that names the file in messages; anything
+    else, bytes paths included, refused with ``error`` naming the API parameter ``param``."""
+    a = article(what)
+    if not isinstance(path, (str, os.PathLike)):
+        raise error(f"expected the path of {a} {what}, got {type(path).__name__} {shown(path)}", source=param)
+    source = os.fspath(path)
+    if isinstance(source, bytes):
+        raise error(f"expected the path of {a} {what} as text, got bytes {shown(source)}", source=param,
+                    hint="decode it first: os.fsdecode(path)")
+    return source
 
 
 def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: str, limit: int,
@@ -22,7 +35,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     ``what`` names the file's role in messages ("robot file", "encoder log"); ``note`` is
     added to the too-large message ("a robot file is a few KiB").
     """
-    source = os.fspath(path)
+    source = input_path(path, error, what)
     if not source:
         raise error(f"no {what} given: the path is empty", source="''")
     a = article(what)

@@ -27,9 +27,10 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..errors import ErrorFileError, shown
+from ..errors import ErrorFileError
 from ..model.robot import Robot
 from ..model.robotfile import did_you_mean, translate
+from ..model.textfile import input_path
 from ..model.yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
 PARAMETERS = ("a", "theta", "dx", "dy", "phi")
@@ -206,12 +207,7 @@ def _known_at(path: Path) -> set[str]:
 
 def load_errors(path: str | os.PathLike[str]) -> ErrorModel:
     """Read and validate an error file. Raises :class:`ErrorFileError` naming file, field, line."""
-    if not isinstance(path, (str, os.PathLike)):
-        raise ErrorFileError(f"expected the path of an error file, got {type(path).__name__}", source="errors")
-    source = os.fspath(path)
-    if isinstance(source, bytes):
-        raise ErrorFileError(f"expected the path of an error file as text, got bytes {shown(source)}", source="errors",
-                             hint="decode it first: os.fsdecode(path)")
+    source = input_path(path, ErrorFileError, "error file", "errors")
     return parse_errors(read_text(source, ErrorFileError, "error file"), source)
 
 

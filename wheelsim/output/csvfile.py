@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from ..errors import OptionError, OutputError, TrajectoryFileError
-from ..model.textfile import is_number, number, plain, read_text
+from ..model.textfile import input_path, is_number, number, plain, read_text
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
@@ -169,7 +169,7 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
     ``robot``. Wheel names come from the ``omega_`` columns. Raises TrajectoryFileError naming
     the file and line for anything malformed.
     """
-    source = os.fspath(path)
+    source = input_path(path, TrajectoryFileError, "trajectory CSV")
     header_text, _, body = read_text(source, TrajectoryFileError, "trajectory CSV", MAX_CSV_BYTES).partition("\n")
     header = header_text.strip().split(",")
     groups = _parse_header(header, source)

@@ -124,7 +124,7 @@ def load_schedule(path: str | os.PathLike[str], interp: str | None = None) -> Sc
     ``interp`` (``hold`` / ``linear``) overrides a CSV file's own setting; YAML segments
     are always held, so asking them for ``linear`` is refused.
     """
-    source = os.fspath(path)
+    source = textfile.input_path(path, ScheduleError, "schedule", "schedule")
     text = read_text(source, ScheduleError, "schedule")
     if source.lower().endswith(".csv"):
         return parse_csv_schedule(text, source, interp)
