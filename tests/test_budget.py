@@ -8,6 +8,7 @@ import pytest
 
 from tests.cli_helpers import ROBOTS
 from tests.test_bad_inputs import run_main
+from wheelsim import load_robot, parse_robot, simulate
 from wheelsim.errors import OptionError
 from wheelsim.output import budget
 
@@ -29,10 +30,20 @@ def test_pictures_cost_the_same_per_step_whatever_the_wheel_count() -> None:
     assert budget.PICTURE_BYTES_PER_STEP < 2 * budget.SIM_BYTES_PER_VALUE
 
 
-def test_columns_of_the_mecanum_and_a_64_wheel_robot() -> None:
-    assert budget.run_columns([("roller", True)] * 4) == 15  # t..r, 4 omega_, 4 slip_
-    assert budget.run_columns([("roller", True)] * 64) == 135
-    assert budget.run_columns([("steered", True), ("castor", False)]) == 7 + 2 + 2 + 1
+@pytest.mark.parametrize("path", sorted(ROBOTS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_columns_are_those_a_run_writes(path: Path) -> None:
+    """The bound against the columns of a real run that hits the motor limits (so cmd_ columns are
+    written): equal, but for the slip_ columns of a robot whose wheels cannot fight."""
+    robot = load_robot(path)
+    traj = simulate(robot, twist=[50.0, 0.0, 0.0], duration=0.2, dt=0.1)
+    assert traj.command is not None
+    assert budget.run_columns(robot) == len(traj.columns()) + (len(traj.wheels) if traj.slip is None else 0)
+
+
+def test_columns_of_a_64_wheel_robot_without_limits() -> None:
+    wheels = "\n".join(f"  - {{name: w{i}, a: 0.1, theta: {i * 5.625}, dx: 1, dy: 0, phi: 45}}" for i in range(64))
+    robot = parse_robot(f"name: many\nwheels:\n{wheels}\n")
+    assert budget.run_columns(robot) == 7 + 64 * 2  # t..r, 64 omega_, 64 slip_
 
 
 def test_refused_with_the_steps_that_fit() -> None:
@@ -46,9 +57,9 @@ def test_refused_with_the_steps_that_fit() -> None:
 
 
 def test_step_limit_scales_with_the_wheel_count() -> None:
-    assert budget.step_limit(15) == 50_000_000
-    assert budget.step_limit(135) == 750_000_000 // 135
-    with pytest.raises(OptionError, match="more than the 5,555,555 steps allowed"):
+    assert budget.step_limit(19) == 50_000_000
+    assert budget.step_limit(135) == 950_000_000 // 135
+    with pytest.raises(OptionError, match="more than the 7,037,037 steps allowed"):
         budget.check_run(50_000_000, 135, available=1 << 50)
 
 
@@ -70,7 +81,7 @@ def test_run_refuses_before_any_work(tmp_path: Path, capsys: pytest.CaptureFixtu
             "--out", str(out)]
     code, stdout, err = run_main(args + ["--max-memory", "256M"], capsys)
     assert code == 1 and stdout == "", err
-    assert "600,000 steps of 15 columns with pictures need about" in err and "256 MiB is available" in err, err
+    assert "600,000 steps of 19 columns with pictures need about" in err and "256 MiB is available" in err, err
     assert not out.exists() or not list(out.iterdir())
     code, _, err = run_main(["run", str(ROBOTS / "mecanum.yaml"), "--omega", "1,1,1,1", "--duration", "1",
                              "--out", str(out), "--max-memory", "1G", "--no-png", "--no-gif"], capsys)

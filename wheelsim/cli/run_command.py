@@ -134,7 +134,7 @@ def run(
     check_picture_paths(outputs)
     steps = _planned_steps(duration, dt, schedule, interp)
     if steps is not None:  # else simulate() refuses the grid itself, in its own words
-        check_run(steps, run_columns((w.type.value, w.driven) for w in rob.wheels), wheels=len(rob.wheels),
+        check_run(steps, run_columns(rob), wheels=len(rob.wheels),
                   pictures=not (no_png and no_gif) or html is not None,
                   available=None if max_memory is None else parse_size(max_memory),
                   source="--duration")

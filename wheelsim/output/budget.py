@@ -21,9 +21,10 @@ caps the steps by the number of columns, so the step limit scales with the wheel
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
 
 from ..errors import OptionError
+from ..kinematics.limits import Limits
+from ..model.robot import Robot
 
 BASE_BYTES = 200 * 2**20
 """The interpreter with numpy, pydantic and matplotlib loaded (measured ~140 MB), rounded up."""
@@ -38,22 +39,23 @@ def picture_bytes_per_step(wheels: int) -> int:
     return PICTURE_BYTES_PER_STEP
 
 
-MAX_VALUES = 750_000_000
-"""Most numbers one run may hold: 50 million steps of the 4-wheel mecanum's 15 columns
-(timegrid.MAX_STEPS). A robot with more columns gets proportionally fewer steps."""
+MAX_VALUES = 950_000_000
+"""Most numbers one run may hold: 50 million steps (timegrid.MAX_STEPS) of the 4-wheel
+mecanum's 19 columns (:func:`run_columns`: t..r, omega_, cmd_ and slip_ of each wheel). A robot
+with more columns gets proportionally fewer steps."""
 
 
-def run_columns(wheels: Iterable[tuple[str, bool]]) -> int:
-    """An upper bound of a run's CSV columns from its wheels' (type, driven) pairs.
+def run_columns(robot: Robot) -> int:
+    """An upper bound of the CSV columns of a run of ``robot`` (:meth:`Trajectory.columns`).
 
-    t, x, y, psi, u, v, r; per driven wheel omega_ and slip_; per fixed or steered wheel
-    side_slip_ (and steer_ when steered); per castor swivel_.
+    t, x, y, psi, u, v, r; per driven wheel omega_ and slip_, and cmd_ when the robot has a
+    motor or steering limit; per fixed or steered wheel side_slip_ (and steer_ when steered);
+    per castor swivel_. Only slip_ may be absent from the run (a robot whose wheels cannot fight).
     """
-    columns = 7
-    for kind, driven in wheels:
-        columns += 2 if driven else 0
-        columns += {"fixed": 1, "steered": 2, "castor": 1}.get(kind, 0)
-    return columns
+    w = robot.arrays()
+    driven = int(w.driven.sum())
+    return 7 + (3 if Limits.of(robot).any else 2) * driven + int(w.sliding.sum()) + int(w.steered.sum()) \
+        + int(w.castor.sum())
 
 
 def _per_step(columns: int, wheels: int, batch: int, pictures: bool) -> int:
