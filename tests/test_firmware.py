@@ -16,8 +16,13 @@ from hypothesis import strategies as st
 from tests.cli_helpers import ROBOTS, wheelsim
 from wheelsim.cli.report import c_identifier
 
-CC = shutil.which("cc")
-needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (cc) on this machine")
+
+def cc() -> str:
+    """The C compiler; never a skip: without one these tests fail and say what to install."""
+    found = shutil.which("cc")
+    if found is None:
+        pytest.fail("the C tests need a C compiler, cc, on PATH (apt install gcc)")
+    return found
 ROBOT_FILES = sorted(ROBOTS.glob("*.yaml"))
 
 
@@ -30,7 +35,7 @@ def c_of(path: Path | str, *extra: str) -> str:
 def compile_c(tmp_path: Path, text: str, name: str = "unit.c") -> subprocess.CompletedProcess[str]:
     source = tmp_path / name
     source.write_text(text)
-    return subprocess.run([CC, "-Wall", "-Werror", "-c", str(source), "-o", str(tmp_path / "unit.o")],
+    return subprocess.run([cc(), "-Wall", "-Werror", "-c", str(source), "-o", str(tmp_path / "unit.o")],
                           capture_output=True, text=True)
 
 
@@ -42,7 +47,6 @@ def c_text(path: Path | str) -> str:
     return matrix_c(wheelsim.Kinematics.of(wheelsim.load_robot(path)), True) + "\n"
 
 
-@needs_cc
 def test_every_robot_compiles_alone_and_all_together(tmp_path: Path) -> None:
     assert c_of(ROBOTS / "mecanum_x.yaml", "--m") == c_text(ROBOTS / "mecanum_x.yaml")  # the CLI prints this text
     texts = [c_text(path) for path in ROBOT_FILES]
@@ -55,7 +59,6 @@ def test_every_robot_compiles_alone_and_all_together(tmp_path: Path) -> None:
 AWKWARD = ["123", "a-b", "a_b", "A_b", "a_hb", "ra_hb", "x-", "_", "-", "r123", "R123"]
 
 
-@needs_cc
 def test_awkward_names_compile_side_by_side(tmp_path: Path) -> None:
     texts = []
     for name in AWKWARD:
@@ -78,7 +81,6 @@ def test_identifiers_are_distinct_valid_and_unreserved(names: list[str]) -> None
         assert re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", ident), ident  # never a leading digit or underscore
 
 
-@needs_cc
 def test_the_seeds_w_is_exact_once_compiled(tmp_path: Path) -> None:
     """Chapter 3: W = (a/4) [[1, 1, 1, 1], [1, -1, 1, -1], [1/(l - d)] * [1, 1, -1, -1]] with the
     seed's a = 0.3, l = 0.3, d = 0.2 (robots/mecanum.yaml). Each entry must be the double
@@ -97,7 +99,7 @@ int main(void) {
 }
 """
     (tmp_path / "seed.c").write_text(program)
-    build = subprocess.run([CC, "-Wall", "-Werror", str(tmp_path / "seed.c"), "-o", str(tmp_path / "seed")],
+    build = subprocess.run([cc(), "-Wall", "-Werror", str(tmp_path / "seed.c"), "-o", str(tmp_path / "seed")],
                            capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
     printed = [float.fromhex(x) for x in subprocess.run([str(tmp_path / "seed")], capture_output=True,
