@@ -38,7 +38,7 @@ import numpy as np
 from ..errors import ExportError
 from ..kinematics.jacobian import Kinematics
 from ..kinematics.steering import kinematics_at, steering_angles
-from ..model.robot import Robot, WheelArrays
+from ..model.robot import Robot, WheelArrays, WheelKind
 
 ROS2_CONTROLLERS_COMMIT = "94e74de35f9d04f313aca8f29df66c3a76004aa7"
 """The ros2_controllers commit whose sources the parameter names and equations were read from."""
@@ -95,16 +95,16 @@ def export_ros2(robot: Robot) -> Ros2Export:
     """
     w = robot.arrays()
     kinds = {k for k, d in zip(w.kind, w.driven) if d}
-    if "steered" in w.kind:
+    if w.steered.any():
         return _steering(robot, w)
     drive = w.driven
     if not drive.any():
         raise _refuse(robot, "it has no driven wheels, so no controller has joints to command")
-    rollers = np.array([k == "roller" for k in w.kind]) & drive
+    rollers = w.roller & drive
     tilted = rollers & (np.abs(np.tan(w.phi)) > _GEOM)
     if tilted.any():
         return _mecanum(robot, w)
-    if kinds <= {"roller"} and np.any(np.abs(_wrap(w.theta[drive])) > _GEOM):
+    if kinds <= {WheelKind.ROLLER} and np.any(np.abs(_wrap(w.theta[drive])) > _GEOM):
         return _omni(robot, w)
     return _diff_drive(robot, w)
 
@@ -140,7 +140,7 @@ def _diff_drive(robot: Robot, w: WheelArrays) -> Ros2Export:
                       f"{y_r:g} m); {name} reports the twist of the midpoint, so its forward speed u would be off by "
                       f"{abs(y_l + y_r) / 2:g} m times the yaw rate", name,
                       hint=f"move the robot's origin (base_link) to the midpoint: add {-(y_l + y_r) / 2:g} m to every dy")
-    fixed = [i for i in drive if w.kind[i] == "fixed"]
+    fixed = [i for i in drive if w.kind[i] == WheelKind.FIXED]
     axle = float(np.mean(w.dx[fixed])) if fixed else 0.0
     if abs(axle) > _GEOM:
         raise _refuse(robot, f"its axle is at x = {axle:g} m and its wheels cannot slide sideways, so its origin moves "
@@ -196,7 +196,7 @@ def _mecanum(robot: Robot, w: WheelArrays) -> Ros2Export:
     name = "mecanum_drive_controller"
     drive = np.flatnonzero(w.driven)
     _only_castors_besides(robot, w, drive, name)
-    if len(drive) != 4 or any(w.kind[i] != "roller" for i in drive):
+    if len(drive) != 4 or any(w.kind[i] != WheelKind.ROLLER for i in drive):
         raise _refuse(robot, f"it has {len(drive)} driven wheels; {name} drives exactly four mecanum (roller) wheels",
                       name)
     for i in drive:
@@ -331,9 +331,9 @@ def _omni(robot: Robot, w: WheelArrays) -> Ros2Export:
 # ---------------------------------------------------------------- steering controllers
 
 def _steering(robot: Robot, w: WheelArrays) -> Ros2Export:
-    traction = [i for i in range(len(w.names)) if w.driven[i] and w.kind[i] == "fixed"]
-    steer = [i for i in range(len(w.names)) if w.kind[i] == "steered"]
-    others = [w.names[i] for i in range(len(w.names)) if i not in traction + steer and w.kind[i] != "castor"]
+    traction = [i for i in range(len(w.names)) if w.driven[i] and w.kind[i] == WheelKind.FIXED]
+    steer = [i for i in range(len(w.names)) if w.kind[i] == WheelKind.STEERED]
+    others = [w.names[i] for i in range(len(w.names)) if i not in traction + steer and w.kind[i] != WheelKind.CASTOR]
     if any(w.driven[i] for i in steer):
         raise _refuse(robot, "its steered wheels are driven; the ros2_controllers steering controllers drive the "
                       "unsteered rear axle and steer the front one (their front_steering option was removed, "
@@ -431,7 +431,7 @@ def steering_twist(export: Ros2Export, robot: Robot, u: float, curvature: float)
     steering_kinematics.cpp's update_from_velocity for the controller's joint count.
     """
     twist = np.array([u, 0.0, u * curvature])
-    names = [wh.name for wh in robot.wheels if wh.type == "steered"]
+    names = [wh.name for wh in robot.wheels if wh.type == WheelKind.STEERED]
     steer = dict(zip(names, steering_angles(robot.arrays(), twist)))
     kin = kinematics_at(robot, np.array([steer[n] for n in names]))
     speed = dict(zip(kin.wheels, kin.inverse(twist)))
@@ -462,7 +462,7 @@ def steering_twist(export: Ros2Export, robot: Robot, u: float, curvature: float)
 def _only_castors_besides(robot: Robot, w: WheelArrays, drive: np.ndarray, controller: str) -> None:
     """Refuse undriven wheels that constrain the body (a passive fixed wheel); castors are free."""
     for i in range(len(w.names)):
-        if i not in drive and w.kind[i] == "fixed":
+        if i not in drive and w.kind[i] == WheelKind.FIXED:
             raise _refuse(robot, f"wheel {w.names[i]!r} is a passive fixed wheel; {controller} knows only its driven "
                           "wheels, and this one constrains the motion", controller)
 

@@ -62,7 +62,6 @@ class WheelKind(str, Enum):
         return self is not WheelKind.CASTOR
 
 
-WheelType = WheelKind
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Length = Annotated[float, Field(ge=-MAX_SIZE, le=MAX_SIZE, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, le=MAX_SIZE, allow_inf_nan=False), AfterValidator(_not_tiny)]
@@ -167,8 +166,8 @@ class Wheel(BaseModel):
     def _motor_limits_for_driven_wheels(cls, value: float | None, info: ValidationInfo) -> float | None:
         if value is None:
             return None
-        kind = info.data.get("type", "roller")
-        if kind == "castor":
+        kind = info.data.get("type", WheelKind.ROLLER)
+        if kind == WheelKind.CASTOR:
             raise PydanticCustomError("wheel_type", f"a castor has no motor, so no {info.field_name}; remove it")
         if not info.data.get("driven", True):
             raise PydanticCustomError("wheel_type", f"an undriven wheel (driven: false) has no motor, so no "
@@ -178,8 +177,8 @@ class Wheel(BaseModel):
     @field_validator("max_steer", "max_steer_rate")
     @classmethod
     def _steering_limits_for_steered_wheels(cls, value: float | None, info: ValidationInfo) -> float | None:
-        kind = info.data.get("type", "roller")
-        if value is not None and kind != "steered":
+        kind = info.data.get("type", WheelKind.ROLLER)
+        if value is not None and kind != WheelKind.STEERED:
             raise PydanticCustomError("wheel_type", f"only steered wheels have {info.field_name}; a {kind} wheel "
                                                     "does not steer")
         return value
@@ -280,7 +279,7 @@ class Robot(BaseModel):
                     "a wheel that may steer past that is unlimited: remove max_steer",
                     {"path": ("wheels", i, "max_steer"), "value": wheel.max_steer, "unit": self.angle_unit,
                      "limit": "180" if self.angle_unit == "deg" else "pi"})
-        steered = {w.name for w in self.wheels if w.type == "steered"}
+        steered = {w.name for w in self.wheels if w.type == WheelKind.STEERED}
         for i, wheel in enumerate(self.wheels):
             # a schedule CSV has a column per wheel and steer_<name> per steered wheel
             if wheel.name.startswith("steer_") and wheel.name[len("steer_"):] in steered:

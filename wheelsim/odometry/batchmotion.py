@@ -12,13 +12,13 @@ import numpy as np
 
 from ..errors import KinematicsError
 from ..kinematics.jacobian import Kinematics
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 
 
 def check_batchable(robot: Robot) -> None:
     """Refuse (KinematicsError) a robot whose forward map is not the least-squares one (a measured
     skid model) or depends on steering angles (steered wheels): drift and UMBmark cannot take it."""
-    if robot.skid is not None or any(w.type == "steered" for w in robot.wheels):
+    if robot.skid is not None or any(w.type == WheelKind.STEERED for w in robot.wheels):
         what = "a measured skid model" if robot.skid is not None else "steered wheels"
         raise KinematicsError(f"robot {robot.name!r} has {what}; drift studies and UMBmark take robots whose "
                               "wheels are fixed, rollers or castors", hint="odometry and calibrate take any robot")

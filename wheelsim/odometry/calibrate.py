@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import LogFileError, OptionError
 from ..kinematics.jacobian import Kinematics
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from .deadreckon import dead_reckon
 from .errorfile import ANGLES, PARAMETERS
 from .logfile import EncoderLog
@@ -73,8 +73,8 @@ def parameters(robot: Robot, fit: str) -> list[tuple[str, int]]:
             raise OptionError(f"robot {robot.name!r} has no wheel {wheel!r}", source="fit",
                               hint="wheels: " + ", ".join(names))
         for i, name in enumerate(names):
-            if wheel in ("", name) and not (param == "phi" and kinds[i] != "roller") and (param, i) not in out:
-                if kinds[i] == "castor" and not wheel:
+            if wheel in ("", name) and not (param == "phi" and kinds[i] != WheelKind.ROLLER) and (param, i) not in out:
+                if kinds[i] == WheelKind.CASTOR and not wheel:
                     continue  # a castor moves nothing the log can see
                 out.append((param, i))
     if not out:
@@ -103,7 +103,7 @@ def calibrate(robot: Robot, log: EncoderLog, fit: str = "a", ticks_per_rev: int 
     steps = log.increments(ticks_per_rev)
     truth = log.truth
     length = Kinematics.of(robot).length
-    steered = [k == "steered" for k in w.kind]
+    steered = [k == WheelKind.STEERED for k in w.kind]
     steer_col = {name: j for j, name in enumerate(log.steer_wheels)}
 
     def poses(x: np.ndarray) -> np.ndarray:

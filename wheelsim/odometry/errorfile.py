@@ -28,7 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError,
 from pydantic_core import PydanticCustomError
 
 from ..errors import ErrorFileError
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from ..model.robotfile import did_you_mean, translate
 from ..model.textfile import input_path
 from ..model.yamlfile import Path, field_name, line_of, parse_yaml, read_text
@@ -129,7 +129,7 @@ class ErrorModel(BaseModel):
                 close = did_you_mean(key, set(names))
                 raise self._error(f"robot {robot.name!r} has no wheel {key!r}", ("wheels", key),
                                   f"did you mean {close[0]!r}?" if close else "its wheels: " + ", ".join(names) + ", or all")
-        rollers = [w.type == "roller" for w in robot.wheels]
+        rollers = [w.type == WheelKind.ROLLER for w in robot.wheels]
         origin: dict[tuple[int, int], tuple[str, int | None]] = {}
         for key in ("all",) + names:
             entry = self.wheels.get(key)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import LogFileError
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from ..model.robotfile import did_you_mean
 from ..model.textfile import input_path, is_number, number, plain, read_text
 
@@ -88,8 +88,8 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
     col = {name: i for i, name in enumerate(header)}
     if "t" not in col:
         raise LogFileError("no 't' column (time, s)", source=source, line=1, hint="header: t,angle_<wheel>,...")
-    driven = tuple(w.name for w in robot.wheels if w.driven and w.type != "castor")
-    steered = tuple(w.name for w in robot.wheels if w.type == "steered")
+    driven = tuple(w.name for w in robot.wheels if w.driven and w.type != WheelKind.CASTOR)
+    steered = tuple(w.name for w in robot.wheels if w.type == WheelKind.STEERED)
     names = set(robot.wheel_names)
     for name in header:
         prefix, _, wheel = name.partition("_")

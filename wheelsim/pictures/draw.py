@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..kinematics.steering import hold_while_still, steering_angles
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from ..simulation.trajectory import Trajectory
 
 SKID = 1e-6
@@ -58,7 +58,7 @@ class Footprint:
     """
 
     names: tuple[str, ...]
-    kind: tuple[str, ...]
+    kind: tuple[WheelKind, ...]
     driven: np.ndarray
     centre: np.ndarray
     offset: np.ndarray
@@ -97,7 +97,7 @@ def footprint(robot: Robot) -> Footprint:
     length = 0.4 * min(2 * hl, 2 * hw)
     base, half_base = tip - length, 0.3 * length
     heading = np.array([[tip, 0.0], [base, half_base], [base, -half_base]], float) + [cx, cy]
-    stripes = np.stack([_stripes(half[i], w.phi[i]) if k == "roller" else _no_stripes()
+    stripes = np.stack([_stripes(half[i], w.phi[i]) if k == WheelKind.ROLLER else _no_stripes()
                         for i, k in enumerate(w.kind)]) if len(w.kind) else np.zeros((0, STRIPES_MAX, 2, 2))
     return Footprint(
         names=w.names, kind=w.kind, driven=w.driven, centre=centre, offset=w.offset, half=half,
@@ -242,7 +242,7 @@ def castor_angles(fp: Footprint, twist: np.ndarray, theta: np.ndarray | None = N
     """
     twist = np.asarray(twist, float)
     base = np.broadcast_to(wheel_angles(fp, theta), (len(twist), fp.n)).copy()
-    castors = np.flatnonzero(np.array([k == "castor" for k in fp.kind], bool))
+    castors = np.flatnonzero(np.array([k == WheelKind.CASTOR for k in fp.kind], bool))
     if castors.size == 0 or len(twist) == 0:
         return base
     u, v, r = twist[:, 0:1], twist[:, 1:2], twist[:, 2:3]
@@ -261,10 +261,10 @@ def path_angles(robot: Robot, fp: Footprint, twist: np.ndarray, theta: np.ndarra
     swivel to trail their motion.
     """
     twist = np.asarray(twist, float).reshape(-1, 3)
-    if theta is None and any(k == "steered" for k in fp.kind) and len(twist):
+    if theta is None and any(k == WheelKind.STEERED for k in fp.kind) and len(twist):
         w = robot.arrays()
         full = np.broadcast_to(fp.theta, (len(twist), fp.n)).copy()
-        steered = np.array([k == "steered" for k in fp.kind])
+        steered = np.array([k == WheelKind.STEERED for k in fp.kind])
         full[:, steered] = steering_angles(w, twist)
         theta = full
     return castor_angles(fp, twist, theta)

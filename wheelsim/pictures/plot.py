@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import OptionError, OutputError
-from ..model.robot import Robot
+from ..model.robot import Robot, WheelKind
 from ..output.atomic import atomic_file
 from ..simulation.trajectory import Trajectory
 from . import colours as C
@@ -458,7 +458,7 @@ def _fixed(value: float, digits: int) -> str:
 
 def steering_columns(robot: Robot, fp: draw.Footprint) -> list[int]:
     """Wheels whose angle changes along a run: steered wheels and castors (file order)."""
-    return [i for i, k in enumerate(fp.kind) if k in ("steered", "castor")]
+    return [i for i, k in enumerate(fp.kind) if k in (WheelKind.STEERED, WheelKind.CASTOR)]
 
 
 def figure_png(traj: Trajectory, robot: Robot, size: tuple[int, int] = (1280, 640),
@@ -893,8 +893,8 @@ def figure_layout(robot: Robot, size: tuple[int, int] = (640, 640)) -> Any:
     w = robot.arrays()
     dirs: dict[int, np.ndarray] = {}
     for i in range(fp.n):
-        if fp.kind[i] != "castor" and fp.driven[i]:
-            local = np.array([1.0, np.tan(w.phi[i]) if fp.kind[i] == "roller" else 0.0])
+        if fp.kind[i] != WheelKind.CASTOR and fp.driven[i]:
+            local = np.array([1.0, np.tan(w.phi[i]) if fp.kind[i] == WheelKind.ROLLER else 0.0])
             c, sn = np.cos(fp.theta[i]), np.sin(fp.theta[i])
             push = np.array([c * local[0] - sn * local[1], sn * local[0] + c * local[1]])
             dirs[i] = push / np.linalg.norm(push)
