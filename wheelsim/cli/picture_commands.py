@@ -20,6 +20,7 @@ from . import app, progress
 from .common import _ASSIGNMENT, FLAGS, note, warn, wrote
 
 if TYPE_CHECKING:  # pragma: no cover
+    from ..model.robot import Robot
     from ..pictures.animate import GifInfo
     from ..simulation.trajectory import Trajectory
 
@@ -68,7 +69,8 @@ def announce_gif(info: GifInfo) -> None:
         note(_ASSIGNMENT.sub(lambda m: f"{FLAGS[m.group(1)]} {m.group(2)}", info.describe()))
 
 
-def _load(csv: str, robot: str):  # type: ignore[no-untyped-def]
+def _load(csv: str, robot: str) -> tuple[Trajectory, Robot]:
+    """The run of a CSV and the robot file it was made with, refused unless their wheels agree."""
     from ..model.robotfile import load_robot
     from ..output.csvfile import read_csv
 

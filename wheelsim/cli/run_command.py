@@ -24,7 +24,7 @@ from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
 from ..output.budget import check_run, parse_size, run_columns
 from ..output.outputset import OutputSet
-from ..simulation.timegrid import DEFAULT_DURATION
+from ..simulation.timegrid import DEFAULT_DT, DEFAULT_DURATION
 from . import app, background, progress, report
 from .common import echo, echo_json, parse_floats, warn, wrote
 
@@ -64,7 +64,8 @@ def run(
     duration: Annotated[float | None, typer.Option(
         "--duration", metavar="SECONDS", help=f"Seconds to simulate [default: {DEFAULT_DURATION:g}; a schedule's own length].",
         show_default=False)] = None,
-    dt: Annotated[float, typer.Option("--dt", metavar="SECONDS", help="Time step, s; --duration must be a whole number of steps.")] = 0.1,
+    dt: Annotated[float, typer.Option(
+        "--dt", metavar="SECONDS", help="Time step, s; --duration must be a whole number of steps.")] = DEFAULT_DT,
     initial: Annotated[str, typer.Option(
         "--initial", metavar="X,Y,PSI", help="Initial pose x,y,psi: x and y in m, psi in DEGREES (counter-clockwise from x).")] = "0,0,0",
     integrator: Annotated[str | None, typer.Option(

@@ -67,6 +67,7 @@ class Study:
 
     @property
     def steps(self) -> int:
+        """N: time steps of each run (rows of dphi)."""
         return len(self.dphi)
 
 

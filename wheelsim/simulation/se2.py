@@ -56,12 +56,6 @@ def sinc(h: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     return out
 
 
-def step_scale(r: np.ndarray, t: np.ndarray | float) -> np.ndarray:
-    """t sinc(r t / 2): the length factor of the chord of a held twist's arc, s (any shape)."""
-    half = np.multiply(r, 0.5 * np.asarray(t, dtype=float))
-    return sinc(half) * t
-
-
 def ground_velocity_to_body(world: np.ndarray, heading: float, steps: int, dt: float) -> np.ndarray:
     """Held body twists (steps, 3) whose exact steps move along a ground-frame twist's line.
 

@@ -86,6 +86,7 @@ class Trajectory:
 
     @property
     def duration(self) -> float:
+        """Time from the first row to the last, s."""
         return float(self.t[-1] - self.t[0])
 
     @property
