@@ -447,6 +447,28 @@ def test_slew_is_the_step_recurrence_on_mixed_commands() -> None:
     assert seen["back"] >= 70 and seen["flips"] >= 50, seen
 
 
+def test_slew_episodes_longer_than_a_window_end_at_every_step() -> None:
+    # wheel c ramps from rest to about (200 + c) d (d = 0.1) under noise smaller than d/2: its
+    # lag episode ends at step ~200 + c, so ends fall on every step across the first windows'
+    # edges (256, 256 + 512) and beyond; then it tracks the noisy command exactly
+    rng = np.random.default_rng(5)
+    wheels, steps = 1100, 1400
+    target = (200 + np.arange(wheels) + 0.5) * 0.1 * np.where(np.arange(wheels) % 2, 1.0, -1.0)
+    cmd = target + rng.uniform(-0.04, 0.04, (steps, wheels))
+    accel = np.full(wheels, 1.0)
+    out = slew(cmd, 0.1, accel, method="episodes")
+    prev, limit, ref = np.zeros(wheels), accel * 0.1, np.empty_like(cmd)
+    for k in range(steps):
+        prev = slew_step(prev, cmd[k], limit)
+        ref[k] = prev
+    tol = 8 * steps * np.finfo(float).eps * float(np.abs(cmd).max())
+    assert np.abs(out - ref).max() <= tol
+    ends = np.argmax(ref == cmd, axis=0)  # the first step on the command
+    assert set(range(255, 260)) | set(range(766, 771)) <= set(ends.tolist())
+    after = np.arange(steps)[:, None] > ends  # (at the end itself round-off may decide either way)
+    assert np.array_equal(out[after], cmd[after])
+
+
 def test_slew_step_is_one_step_of_slew() -> None:
     # d = 0.5: within reach -> the command exactly; beyond -> previous +- d
     out = slew_step(np.array([1.0, 1.0, 1.0, 1.0]), np.array([1.3, 0.5, 4.0, -2.0]), np.array([0.5, 0.5, 0.5, 0.5]))

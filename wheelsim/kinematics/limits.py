@@ -168,33 +168,34 @@ def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarra
     current = np.zeros(n) if start is None else np.broadcast_to(np.asarray(start, dtype=float), (n,)).copy()
     if n_steps == 0:
         return np.empty_like(cmd)
-    runs = 1 + int(np.count_nonzero(np.any(cmd[1:] != cmd[:-1], axis=1)))
+    changed = np.any(cmd[1:] != cmd[:-1], axis=1)  # (N - 1,): row k + 1 starts a new run
+    runs = 1 + int(np.count_nonzero(changed))
     if method == "runs" or (method == "auto" and runs <= n):
-        return _slew_runs(cmd, rate, current)
-    columns = np.ascontiguousarray(cmd.T)
+        return _slew_runs(cmd, rate, current, changed)
     # a wheel on its command can only fall behind where the command moves by more than a step
-    # allows; each such row starts at most one lag episode (or turns one back), so their count
-    # bounds the episodes' Python iterations
+    # allows; each such step starts at most one lag episode (or turns one back), so their count,
+    # with one for each wheel that has any, bounds the episodes' Python iterations
     with np.errstate(invalid="ignore"):
-        jumps = np.abs(np.diff(columns, axis=1)) > rate[:, None]
-        behind = ~(np.abs(columns[:, 0] - current) <= rate)
-    episodes = int(np.count_nonzero(jumps)) + int(np.count_nonzero(behind))
-    if method == "auto" and runs <= episodes:
-        return _slew_runs(cmd, rate, current)
-    return _slew_episodes(columns, rate, current, jumps)
+        jumps = np.abs(np.diff(cmd, axis=0)) > rate  # (N - 1, n)
+        behind = ~(np.abs(cmd[0] - current) <= rate)
+    active = np.flatnonzero(behind | np.any(jumps, axis=0))
+    iterations = int(np.count_nonzero(jumps)) + int(np.count_nonzero(behind)) + len(active)
+    if method == "auto" and runs <= EPISODE_COST * iterations:
+        return _slew_runs(cmd, rate, current, changed)
+    return _slew_episodes(cmd, rate, current, jumps, active)
 
 
-def _slew_runs(cmd: np.ndarray, rate: np.ndarray, current: np.ndarray) -> np.ndarray:
+def _slew_runs(cmd: np.ndarray, rate: np.ndarray, current: np.ndarray, changed: np.ndarray) -> np.ndarray:
     """:func:`slew` evaluated once per run of equal command rows (N, n), all wheels at once.
 
     Within a run the speed ramps linearly from the run's first speed to the command and then
-    holds it; ``rate`` (n,) is max_accel dt, ``current`` (n,) the speed before row 0.
+    holds it; ``rate`` (n,) is max_accel dt, ``current`` (n,) the speed before row 0,
+    ``changed`` (N - 1,) where row k + 1 differs from row k.
     """
     n_steps = len(cmd)
     out = np.empty_like(cmd)
     current = current.copy()
-    change = np.flatnonzero(np.any(cmd[1:] != cmd[:-1], axis=1)) + 1
-    bounds = np.concatenate([[0], change, [n_steps]])
+    bounds = np.concatenate([[0], np.flatnonzero(changed) + 1, [n_steps]])
     for k0, k1 in zip(bounds[:-1], bounds[1:]):
         target = cmd[k0]
         gap = target - current
@@ -208,23 +209,29 @@ def _slew_runs(cmd: np.ndarray, rate: np.ndarray, current: np.ndarray) -> np.nda
     return out
 
 
-FIRST_WINDOW = 64
+EPISODE_COST = 0.5
+"""About how many runs of :func:`_slew_runs` one counted iteration of :func:`_slew_episodes`
+costs (a step beyond max_accel dt, or a wheel to start): measured 0.3-0.6 for 2 wheels and 1.2
+for 400 side by side, whose columns are read strided; :func:`slew` picks the cheaper."""
+
+FIRST_WINDOW = 256
 """Steps a lag episode's end is first looked for in; the window doubles until it is found."""
 
 
-def _slew_episodes(columns: np.ndarray, rate: np.ndarray, current: np.ndarray, jumps: np.ndarray) -> np.ndarray:
+def _slew_episodes(cmd: np.ndarray, rate: np.ndarray, current: np.ndarray, jumps: np.ndarray,
+                   active: np.ndarray) -> np.ndarray:
     """:func:`slew` evaluated once per lag episode of each wheel; returns (N, n).
 
-    ``columns`` (n, N) are the commands wheel by wheel, ``rate`` (n,) max_accel dt,
-    ``current`` (n,) the speeds before step 0, ``jumps`` (n, N - 1) where a command moves by
-    more than ``rate`` from one step to the next.
+    ``cmd`` (N, n) are the commands, ``rate`` (n,) max_accel dt, ``current`` (n,) the speeds
+    before step 0, ``jumps`` (N - 1, n) where a command moves by more than ``rate`` from one
+    step to the next, ``active`` the wheels that ever lag (a jump, or a first command out of
+    reach of ``current``); the others are their commands throughout. Each wheel's column is
+    read and written in place (strided): its windows are small, so no transposed copies.
     """
-    out = columns.copy()  # a wheel on its command is its command, bit for bit
-    for c in range(len(columns)):
-        if np.isinf(rate[c]):
-            continue
-        _lag_episodes(columns[c], float(rate[c]), float(current[c]), np.flatnonzero(jumps[c]) + 1, out[c])
-    return np.ascontiguousarray(out.T)
+    out = cmd.copy()  # a wheel on its command is its command, bit for bit
+    for c in active:
+        _lag_episodes(cmd[:, c], float(rate[c]), float(current[c]), np.flatnonzero(jumps[:, c]) + 1, out[:, c])
+    return out
 
 
 def _lag_episodes(x: np.ndarray, d: float, y0: float, jumps: np.ndarray, y: np.ndarray) -> None:
@@ -235,10 +242,13 @@ def _lag_episodes(x: np.ndarray, d: float, y0: float, jumps: np.ndarray, y: np.n
     with base = y_{k-1} and s = sign(x_k - base), up to the first j with
     s (x_j - y_{j-1}) <= d: there either |x_j - y_{j-1}| <= d and y_j = x_j (back on the
     command), or the command lies more than d the other way and a ramp in the other direction
-    starts at j. That j is searched for in windows of 64, 128, ... steps, so an episode costs
+    starts at j. That j is searched for in windows of 256, 512, ... steps (``FIRST_WINDOW``), so an episode costs
     array work in proportion to its length. The start y_{-1} = y0 may open the first episode.
     """
     n_steps = len(x)
+    # reach[i] = (i + 1) d, how far i + 1 steps at full rate go: the same products whatever its
+    # length, so it grows (doubling) with the longest episode and is never summed step by step
+    reach = np.arange(1, min(n_steps, FIRST_WINDOW) + 1, dtype=float) * d
     on: int | None = 0 if abs(x[0] - y0) <= d else None  # the wheel is on its command at step `on`
     k, base = 0, y0  # else a ramp from speed `base` starts at step k
     while True:
@@ -248,24 +258,28 @@ def _lag_episodes(x: np.ndarray, d: float, y0: float, jumps: np.ndarray, y: np.n
                 return
             k, on = int(jumps[i]), None
             base = float(x[k - 1])
-        sign = 1.0 if x[k] > base else -1.0
+        up = bool(x[k] > base)
         end, lo, width = n_steps, k + 1, FIRST_WINDOW
         while lo < n_steps:
             hi = min(n_steps, lo + width)
-            before = base + sign * (np.arange(lo - k, hi - k, dtype=float) * d)  # y_{j-1} on the ramp
-            stop = np.flatnonzero(sign * (x[lo:hi] - before) <= d)
-            if len(stop):
-                end = lo + int(stop[0])
+            if hi - k > len(reach):
+                reach = np.arange(1, min(n_steps, 2 * (hi - k)) + 1, dtype=float) * d
+            ahead = reach[lo - k - 1:hi - k - 1]  # y_{j-1} = base +- ahead on the ramp
+            # s (x_j - y_{j-1}) <= d, written per direction (the same roundings as base + s ahead)
+            stop = (x[lo:hi] - (base + ahead) <= d) if up else ((base - ahead) - x[lo:hi] <= d)
+            first = int(np.argmax(stop))
+            if stop[first]:
+                end = lo + first
                 break
             lo, width = hi, 2 * width
-        y[k:end] = base + sign * (np.arange(1, end - k + 1, dtype=float) * d)
+        y[k:end] = base + reach[:end - k] if up else base - reach[:end - k]
         if end == n_steps:
             return
-        last = base + sign * (float(end - k) * d)  # y_{end-1}, as written just above
+        last = base + reach[end - k - 1] if up else base - reach[end - k - 1]  # y_{end-1}, as written
         if abs(x[end] - last) <= d:
             on = end  # back on the command (y[end] is x[end] already)
         else:
-            k, base = end, last  # the command lies the other way: the next ramp starts here
+            k, base = end, float(last)  # the command lies the other way: the next ramp starts here
 
 
 def slew_step(previous: np.ndarray, command: np.ndarray, limit: np.ndarray) -> np.ndarray:
