@@ -14,6 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tests.cli_helpers import ROBOTS, wheelsim
+from wheelsim import Kinematics, load_robot
 from wheelsim.cli.report import c_identifier
 
 
@@ -47,13 +48,36 @@ def c_text(path: Path | str) -> str:
     return matrix_c(wheelsim.Kinematics.of(wheelsim.load_robot(path)), True) + "\n"
 
 
+def implementation(text: str) -> str:
+    """``text`` (a header) as the one .c file that defines its arrays."""
+    ident = re.search(r"#ifdef (\w+_KINEMATICS_IMPLEMENTATION)", text)
+    assert ident is not None, text
+    return f"#define {ident.group(1)}\n{text}"
+
+
 def test_every_robot_compiles_alone_and_all_together(tmp_path: Path) -> None:
     assert c_of(ROBOTS / "mecanum_x.yaml", "--m") == c_text(ROBOTS / "mecanum_x.yaml")  # the CLI prints this text
     texts = [c_text(path) for path in ROBOT_FILES]
-    alone = compile_c(tmp_path, texts[0])
-    assert alone.returncode == 0, alone.stderr
-    together = compile_c(tmp_path, "\n".join(texts))  # one firmware with every robot: each valid, no clashes
+    for text in (texts[0], implementation(texts[0])):  # as a header, and as the file that defines the arrays
+        alone = compile_c(tmp_path, text)
+        assert alone.returncode == 0, alone.stderr
+    together = compile_c(tmp_path, "\n".join(implementation(t) for t in texts))  # every robot: no clashes
     assert together.returncode == 0, together.stderr
+
+
+def test_the_header_links_from_several_files(tmp_path: Path) -> None:
+    """Included by two .c files, one of which defines the arrays: one program, the arrays once."""
+    (tmp_path / "kin.h").write_text(c_text(ROBOTS / "mecanum_x.yaml"))
+    (tmp_path / "a.c").write_text("#define MECANUM_X_KINEMATICS_IMPLEMENTATION\n#include \"kin.h\"\n"
+                                  "double first(void) { return MECANUM_X_W[0][0]; }\n")
+    (tmp_path / "b.c").write_text("#include \"kin.h\"\n#include <stdio.h>\ndouble first(void);\n"
+                                  "int main(void) { printf(\"%a %a\\n\", first(), MECANUM_X_M[3][2]); return 0; }\n")
+    build = subprocess.run([cc(), "-Wall", "-Werror", "a.c", "b.c", "-o", "kin"], cwd=tmp_path,
+                           capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    printed = subprocess.run([str(tmp_path / "kin")], capture_output=True, text=True, check=True).stdout.split()
+    kin = Kinematics.of(load_robot(ROBOTS / "mecanum_x.yaml"))
+    assert [float.fromhex(x) for x in printed] == [kin.W[0, 0], kin.M[3, 2]]
 
 
 AWKWARD = ["123", "a-b", "a_b", "A_b", "a_hb", "ra_hb", "x-", "_", "-", "r123", "R123"]
@@ -66,7 +90,7 @@ def test_awkward_names_compile_side_by_side(tmp_path: Path) -> None:
         robot.write_text(f"name: '{name}'\nwheels:\n  - {{name: '{name}', a: 0.1, dx: 0, dy: 0.2}}\n"
                          "  - {name: r, a: 0.1, dx: 0, dy: -0.2}\n")
         texts.append(c_text(robot))
-    result = compile_c(tmp_path, "\n".join(texts))
+    result = compile_c(tmp_path, "\n".join(implementation(t) for t in texts))
     assert result.returncode == 0, result.stderr
     idents = [c_identifier(n) for n in AWKWARD]
     assert len(set(idents)) == len(idents)
@@ -89,7 +113,7 @@ def test_the_seeds_w_is_exact_once_compiled(tmp_path: Path) -> None:
     exact = [[a / 4] * 4, [a / 4, -a / 4, a / 4, -a / 4],
              [a / (4 * (l - d)), a / (4 * (l - d)), -a / (4 * (l - d)), -a / (4 * (l - d))]]
     text = c_of(ROBOTS / "mecanum.yaml")
-    program = text + """
+    program = implementation(text) + """
 #include <stdio.h>
 int main(void) {
     for (int i = 0; i < 3; i++)

@@ -90,30 +90,36 @@ def c_identifier(name: str) -> str:
 
 
 def matrix_c(kin: Kinematics, show_m: bool) -> str:
-    """C a firmware engineer can paste into one .c file: row-major double arrays with a named size.
+    """A C header for firmware: row-major double arrays with a named size.
 
-    The arrays have external linkage (``extern const double NAME_W[3][NAME_WHEELS];`` in
-    other files), so the text compiles cleanly on its own with ``cc -Wall -Werror -c``.
-    Numbers are Python's repr, the shortest decimal that a correctly rounding C parser reads
-    back as the same double.
+    Single-header style: every file that includes it sees ``extern`` declarations, and the one
+    .c file that defines ``NAME_KINEMATICS_IMPLEMENTATION`` before including it gets the
+    definitions, so the header links from any number of files and compiles cleanly with
+    ``cc -Wall -Werror`` either way. Numbers are Python's repr, the shortest decimal that a
+    correctly rounding C parser reads back as the same double.
     """
     ident = c_identifier(kin.robot)
     n = len(kin.wheels)
     order = ", ".join(f"{i}: {w}" for i, w in enumerate(kin.wheels))
-    out = [f"/* wheelsim: kinematics of robot '{kin.robot}'. Wheel order {order}. */",
+    w_decl = f"const double {ident}_W[3][{ident}_WHEELS]"
+    m_decl = f"const double {ident}_M[{ident}_WHEELS][3]"
+    out = [f"/* wheelsim: kinematics of robot '{kin.robot}'. Wheel order {order}.",
+           f"   Include it anywhere; in exactly one .c file #define {ident}_KINEMATICS_IMPLEMENTATION first. */",
            f"#ifndef {ident}_KINEMATICS_H",
            f"#define {ident}_KINEMATICS_H",
            f"#define {ident}_WHEELS {n}",
            "/* twist = W * omega: u, v [m/s], r [rad/s] from wheel speeds [rad/s]. */",
-           f"const double {ident}_W[3][{ident}_WHEELS] = {{"]
+           f"extern {w_decl};"]
+    if show_m:
+        out += ["/* omega = M * twist: wheel speeds [rad/s] from u, v [m/s], r [rad/s]. */", f"extern {m_decl};"]
+    out += [f"#ifdef {ident}_KINEMATICS_IMPLEMENTATION", f"{w_decl} = {{"]
     out += [f"    {{{', '.join(_num(x) for x in kin.W[i])}}},  /* {axis} */" for i, axis in enumerate(AXES)]
     out.append("};")
     if show_m:
-        out.append("/* omega = M * twist: wheel speeds [rad/s] from u, v [m/s], r [rad/s]. */")
-        out.append(f"const double {ident}_M[{ident}_WHEELS][3] = {{")
+        out.append(f"{m_decl} = {{")
         out += [f"    {{{', '.join(_num(x) for x in kin.M[i])}}},  /* {w} */" for i, w in enumerate(kin.wheels)]
         out.append("};")
-    out.append(f"#endif /* {ident}_KINEMATICS_H */")
+    out += [f"#endif /* {ident}_KINEMATICS_IMPLEMENTATION */", f"#endif /* {ident}_KINEMATICS_H */"]
     return "\n".join(out)
 
 
