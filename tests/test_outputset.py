@@ -24,7 +24,7 @@ from typing import Any
 
 import pytest
 
-from tests.cli_helpers import ROBOTS, ROOT, SCRIPT
+from tests.cli_helpers import ROBOTS, ROOT, SCRIPT, wheelsim
 from tests.test_bad_inputs import run_main
 from tests.test_interrupt import interrupt_while_writing
 from wheelsim.errors import OutputError
@@ -539,3 +539,21 @@ def test_an_out_folder_that_is_a_dangling_symlink_is_named_as_one(tmp_path: Path
                                str(tmp_path / "out")], capsys)
     assert code == 1 and "is a symlink to" in err and "which does not exist" in err and "File exists" not in err
     assert not (tmp_path / "gone").exists()
+
+
+def test_a_link_to_a_file_descriptor_is_written_through_never_replaced(tmp_path: Path) -> None:
+    """``--csv /dev/stdout`` (a link to /proc/self/fd/1): the CSV goes down the pipe and the link
+    stays. Renaming over it had replaced the system's /dev/stdout with a regular file. Tried on
+    private links to the same targets, so a regression cannot break the machine's /dev."""
+    reference = tmp_path / "ref.csv"
+    args = ["-q", "run", MECANUM, "--omega", "1,1,1,1", "--duration", "0.3", "--no-png", "--no-gif", "--csv"]
+    assert wheelsim(*args, str(reference)).returncode == 0
+    for name, target in (("stdout", "/proc/self/fd/1"), ("chained", "/dev/stdout"), ("fd", "/dev/fd/1")):
+        link = tmp_path / name
+        link.symlink_to(target)
+        result = wheelsim(*args, str(link))
+        assert result.returncode == 0, result.stderr
+        assert result.stdout.startswith(reference.read_text()), name  # then the summary
+        assert link.is_symlink() and os.readlink(link) == target, name
+    direct = wheelsim(*args, "/proc/self/fd/1")
+    assert direct.returncode == 0 and direct.stdout.startswith(reference.read_text()), direct.stderr

@@ -82,12 +82,43 @@ def new_mode(target: str) -> int:
 
 
 def is_special(path: str) -> bool:
-    """Whether ``path`` exists and is a device, FIFO or socket (not a file, link or folder)."""
+    """Whether ``path`` is written into rather than replaced: a device, FIFO or socket, or a
+    symlink to one (``/dev/stdout`` to a pipe or terminal), or a symlink to an open file
+    descriptor (``/dev/stdout`` -> ``/proc/self/fd/1``, whatever fd 1 is). Renaming over such
+    a link would destroy it (``/dev/stdout`` for every later program) and send nothing to
+    where it points."""
     try:
         mode = os.lstat(path).st_mode
     except OSError:
         return False
-    return not (stat.S_ISREG(mode) or stat.S_ISLNK(mode) or stat.S_ISDIR(mode))
+    if not stat.S_ISLNK(mode):
+        return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+    if _through_descriptor(path):
+        return True
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:  # a dangling or looping link: not written through
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+
+
+_DESCRIPTOR = re.compile(r"/(?:proc/(?:self|thread-self|\d+)|dev)/fd/\d+")
+MAX_LINKS = 40
+"""Symlinks followed at most when looking for a descriptor link (Linux's own limit)."""
+
+
+def _through_descriptor(path: str) -> bool:
+    """Whether ``path`` or a link on its way is a file descriptor's entry (/proc/self/fd/N, /dev/fd/N)."""
+    current = os.path.abspath(path)
+    for _ in range(MAX_LINKS):
+        if _DESCRIPTOR.fullmatch(os.path.normpath(current)):
+            return True
+        try:
+            target = os.readlink(current)
+        except OSError:
+            return False
+        current = os.path.join(os.path.dirname(current), target)
+    return False
 
 
 def check_target(path: str) -> None:
