@@ -8,6 +8,7 @@ on a LocalCluster of any size, or on a remote scheduler.
 
 from __future__ import annotations
 
+import threading
 from typing import Any
 
 from ..errors import OptionError
@@ -57,11 +58,7 @@ def run_study(study: Study, runs: int, workers: int | None = None, scheduler: st
         raise OptionError(f"workers must be a whole number from 1 to 256, got {workers!r}", source="workers")
     distributed = _dask()
     if scheduler is not None:
-        try:
-            client = distributed.Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise OptionError(f"cannot reach the Dask scheduler: {exc}", source="scheduler",
-                              hint="give its address, e.g. tcp://127.0.0.1:8786") from None
+        client = _connect(distributed, scheduler)
         with client:
             return _on(client, study, blocks, max(1, len(client.scheduler_info().get("workers", {}))))
     with _start_method():
@@ -69,6 +66,45 @@ def run_study(study: Study, runs: int, workers: int | None = None, scheduler: st
                                            dashboard_address=":0", silence_logs=40)
     with cluster, distributed.Client(cluster) as client:
         return _on(client, study, blocks, int(workers or 1))
+
+
+CONNECT_SECONDS = 10.0
+"""How long a scheduler has to accept the connection, and again (plus a second) to answer Dask's handshake."""
+
+
+def _connect(distributed: Any, scheduler: str, seconds: float = CONNECT_SECONDS) -> Any:
+    """A Client of the scheduler at ``scheduler``, or an OptionError naming ``scheduler``.
+
+    Dask's own timeout covers the connection, not the handshake after it: a server that
+    accepts and stays silent (any HTTP server) would hang the study for ever, and one that
+    answers with something else has its bytes read as a frame length (an exabyte
+    allocation). So the client is made on a thread that gets a deadline, and whatever it
+    raises is the address's fault, said in one line.
+    """
+    result: list[Any] = []
+
+    def connect() -> None:
+        try:
+            result.append(distributed.Client(scheduler, timeout=f"{seconds:g}s"))
+        except Exception as exc:  # anything a wrong address or a foreign server makes the client raise
+            result.append(exc)
+
+    thread = threading.Thread(target=connect, name="wheelsim-dask-connect", daemon=True)
+    thread.start()
+    deadline = 2 * seconds + 1
+    thread.join(deadline)
+    hint = "give a Dask scheduler's address, e.g. tcp://127.0.0.1:8786"
+    if not result:
+        raise OptionError(f"{scheduler} accepted the connection but gave no Dask handshake within "
+                          f"{deadline:g} s: is it a Dask scheduler?", source="scheduler", hint=hint)
+    if isinstance(result[0], BaseException):
+        exc = result[0]
+        reason = " ".join(str(exc).split())[:200] or type(exc).__name__
+        if isinstance(exc, MemoryError):
+            reason = "it answered with something that is not Dask's protocol"
+        raise OptionError(f"cannot use the Dask scheduler at {scheduler}: {reason}", source="scheduler",
+                          hint=hint)
+    return result[0]
 
 
 def _start_method() -> Any:
