@@ -244,3 +244,19 @@ def test_example_schedules_run(mecanum, differential):
     assert ramp.interp == "linear" and ramp.integrator == "rk4" and ramp.t[-1] == 6.0
     # r = a/(2d) (w_right - w_left) = 0, 0, 1.5, 0 rad/s at the rows, linear between: psi = 1.5 + 1.5 = 3
     assert ramp.pose[-1, 2] == pytest.approx(3.0, abs=1e-12)
+
+
+def test_a_recorded_csv_table_larger_than_a_yaml_file_loads(tmp_path) -> None:
+    """Ten minutes of 100 Hz commands (60,001 rows, over 1 MiB) is an ordinary CSV schedule; a
+    YAML schedule keeps its 1 MiB bound."""
+    rows = 60_001
+    path = tmp_path / "recorded.csv"
+    path.write_text("t,left,right\n" + "".join(f"{i / 100:.2f},{(i % 7) * 0.25:.4f},1.0000\n" for i in range(rows)))
+    assert path.stat().st_size > 1 << 20
+    table = load_schedule(path)
+    assert table.columns == ("left", "right") and table.times.shape == (rows,)
+    assert table.times[-1] == 600.0 and table.values[-2].tolist() == [((rows - 2) % 7) * 0.25, 1.0]
+    big_yaml = tmp_path / "big.yaml"
+    big_yaml.write_text("segments:\n" + "  - {duration: 0.1, omega: [1, 1]}\n" * 40_000)
+    with pytest.raises(ScheduleError, match="larger than 1 MiB"):
+        load_schedule(big_yaml)

@@ -118,6 +118,10 @@ Schedule = Union[SegmentSchedule, TableSchedule]
 # schedule files
 
 
+MAX_CSV_BYTES = 256 << 20
+"""Largest CSV schedule read (a million rows of four wheels is about 40 MB)."""
+
+
 def load_schedule(path: str | os.PathLike[str], interp: str | None = None) -> Schedule:
     """Read a schedule file: ``.csv`` is a table, anything else YAML segments.
 
@@ -125,9 +129,11 @@ def load_schedule(path: str | os.PathLike[str], interp: str | None = None) -> Sc
     are always held, so asking them for ``linear`` is refused.
     """
     source = textfile.input_path(path, ScheduleError, "schedule", "schedule")
-    text = read_text(source, ScheduleError, "schedule")
     if source.lower().endswith(".csv"):
+        # a recorded command table: ten minutes at 100 Hz is already over a YAML file's 1 MiB
+        text = textfile.read_text(source, ScheduleError, "schedule", MAX_CSV_BYTES)
         return parse_csv_schedule(text, source, interp)
+    text = read_text(source, ScheduleError, "schedule")
     if interp not in (None, "hold"):
         raise ScheduleError("YAML segments hold their speeds; linear interpolation applies to CSV schedules",
                             source=source, hint="write the schedule as a CSV table or drop --interp")
