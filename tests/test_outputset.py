@@ -557,3 +557,17 @@ def test_a_link_to_a_file_descriptor_is_written_through_never_replaced(tmp_path:
         assert link.is_symlink() and os.readlink(link) == target, name
     direct = wheelsim(*args, "/proc/self/fd/1")
     assert direct.returncode == 0 and direct.stdout.startswith(reference.read_text()), direct.stderr
+
+
+def test_a_write_that_fails_names_the_output_not_its_temporary_file(tmp_path: Path) -> None:
+    """A full disk fails the writer on its temporary file (``.wheelsim-....tmp.gif``); the error
+    names the output the user asked for and says that nothing was kept."""
+    target = tmp_path / "run.gif"
+    target.write_bytes(b"old")
+    with pytest.raises(OutputError) as info:
+        with OutputSet({"gif": str(target)}) as outs:
+            raise OutputError("cannot write: No space left on device", source=outs.temp("gif"))
+    assert info.value.source == str(target)
+    assert str(info.value) == f"{target}: cannot write: No space left on device (nothing of this run was kept; " \
+        "the previous files are unchanged)"
+    assert target.read_bytes() == b"old" and sorted(p.name for p in tmp_path.iterdir()) == ["run.gif"]

@@ -37,7 +37,7 @@ import tempfile
 from collections.abc import Iterator, Mapping
 from types import TracebackType
 
-from ..errors import OutputError
+from ..errors import OutputError, WheelsimError
 from .atomic import TEMP_NAME, backup_name, is_special, new_mode, prepare_dir, temp_name
 
 HELD_SIGNALS = frozenset({signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
@@ -288,6 +288,12 @@ class OutputSet:
         return self
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> None:
+        if isinstance(exc, WheelsimError) and not self.committed:
+            # a writer fails on its temporary file (a full disk): say which output, and that none was kept
+            for key, tmp in self._temps.items():
+                if exc.source == tmp:
+                    exc.source = self.targets[key]
+                    exc.hint = exc.hint or "nothing of this run was kept; the previous files are unchanged"
         self.discard()
 
 
