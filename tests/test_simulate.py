@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tests.cli_helpers import ROOT
 from wheelsim.errors import KinematicsError, OptionError, TrajectoryFileError
 from wheelsim.output.csvfile import read_csv, write_csv
 from wheelsim.simulation.simulator import simulate
@@ -227,3 +230,31 @@ def test_a_wrong_count_of_constant_wheel_speeds_is_not_said_per_row() -> None:
     assert caught.value.message.startswith("expected 4 wheel speeds (one per driven wheel") and "row" not in caught.value.message
     with pytest.raises(OptionError, match="expected 4 wheel speeds per row"):
         simulate(robot, omega=np.ones((5, 3)), dt=0.1)
+
+
+def test_a_run_is_refused_before_it_allocates_more_than_max_values() -> None:
+    """B x N x columns is bounded as the command line bounds it (50 million steps of the limited
+    mecanum's 19 columns), before any array that size exists; the bound's edge is allowed."""
+    from wheelsim.simulation.timegrid import MAX_STEPS, MAX_VALUES, check_values
+
+    assert MAX_VALUES == MAX_STEPS * 19
+    check_values(MAX_STEPS, 19, 1, "duration")
+    check_values(MAX_VALUES // (19 * 1000), 19, 1000, "duration")
+    with pytest.raises(OptionError, match="at most 2,631,578 steps for this batch") as info:
+        check_values(2_631_579, 19, 19, "duration")
+    assert info.value.source == "duration"
+
+
+def test_a_run_this_machine_cannot_hold_is_the_projects_error(tmp_path) -> None:
+    """Within the bound but beyond the memory a process may have (an address-space limit here):
+    an OptionError saying how large the trajectory is, not numpy's MemoryError."""
+    script = ("import resource, wheelsim\n"
+              "resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))\n"
+              "robot = wheelsim.load_robot('robots/mecanum.yaml')\n"
+              "try:\n"
+              "    wheelsim.simulate(robot, omega=[1, 1, 1, 1], duration=5e5, dt=0.01)\n"
+              "except wheelsim.WheelsimError as exc:\n"
+              "    print(type(exc).__name__, exc.source, exc.message)\n")
+    result = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert result.stdout.strip() == "OptionError duration not enough memory for this run: its trajectory alone " \
+        "is 7.08 GiB", result.stderr

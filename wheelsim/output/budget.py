@@ -23,8 +23,8 @@ from __future__ import annotations
 import math
 
 from ..errors import OptionError
-from ..kinematics.limits import Limits
-from ..model.robot import Robot
+from ..simulation.timegrid import MAX_VALUES
+from ..simulation.trajectory import column_bound
 
 BASE_BYTES = 200 * 2**20
 """The interpreter with numpy, pydantic and matplotlib loaded (measured ~140 MB), rounded up."""
@@ -39,23 +39,8 @@ def picture_bytes_per_step(wheels: int) -> int:
     return PICTURE_BYTES_PER_STEP
 
 
-MAX_VALUES = 950_000_000
-"""Most numbers one run may hold: 50 million steps (timegrid.MAX_STEPS) of the 4-wheel
-mecanum's 19 columns (:func:`run_columns`: t..r, omega_, cmd_ and slip_ of each wheel). A robot
-with more columns gets proportionally fewer steps."""
-
-
-def run_columns(robot: Robot) -> int:
-    """An upper bound of the CSV columns of a run of ``robot`` (:meth:`Trajectory.columns`).
-
-    t, x, y, psi, u, v, r; per driven wheel omega_ and slip_, and cmd_ when the robot has a
-    motor or steering limit; per fixed or steered wheel side_slip_ (and steer_ when steered);
-    per castor swivel_. Only slip_ may be absent from the run (a robot whose wheels cannot fight).
-    """
-    w = robot.arrays()
-    driven = int(w.driven.sum())
-    return 7 + (3 if Limits.of(robot).any else 2) * driven + int(w.sliding.sum()) + int(w.steered.sum()) \
-        + int(w.castor.sum())
+run_columns = column_bound
+"""The CSV columns of a run of a robot, at most (:func:`~wheelsim.simulation.trajectory.column_bound`)."""
 
 
 def _per_step(columns: int, wheels: int, batch: int, pictures: bool) -> int:

@@ -15,6 +15,7 @@ and the wheels' disagreement is reported as slip. Memory: besides the Trajectory
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from typing import Any
 
@@ -33,8 +34,8 @@ from .integrate import METHODS, arc, integrate, integrate_constant
 from .limiting import limit_commands
 from .plan import Plan, extend, make_plan, resolve
 from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
-from .timegrid import DEFAULT_DT, DEFAULT_DURATION, check_dt, grid_times, step_count
-from .trajectory import Trajectory
+from .timegrid import DEFAULT_DT, DEFAULT_DURATION, GRID_TOL, check_dt, check_values, grid_times, step_count
+from .trajectory import Trajectory, column_bound
 
 
 def simulate(
@@ -87,11 +88,21 @@ def simulate(
     check_dt(dt)
     size = len(rob) if isinstance(rob, RobotBatch) else None
     eta0 = _initial(initial, size)
-    with np.errstate(over="ignore", invalid="ignore"):
-        if isinstance(rob, RobotBatch):
-            traj = _simulate_batch(rob, inp, duration, float(dt), eta0, integrator)
-        else:
-            traj = _simulate_one(rob, inp, duration, float(dt), eta0, integrator)
+    layout = rob.robot if isinstance(rob, RobotBatch) else rob
+    steps, columns, blame = _rows(inp, duration, float(dt)), column_bound(layout), \
+        "duration" if duration is not None else _input_name(inp)
+    check_values(steps, columns, size or 1, blame)
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):
+            if isinstance(rob, RobotBatch):
+                traj = _simulate_batch(rob, inp, duration, float(dt), eta0, integrator)
+            else:
+                traj = _simulate_one(rob, inp, duration, float(dt), eta0, integrator)
+    except MemoryError:  # within the bound, but this machine (or its ulimit) has less
+        need = (size or 1) * (steps + 1) * columns * 8
+        raise OptionError(f"not enough memory for this run: its trajectory alone is {need / 2**30:.3g} GiB",
+                          source=blame, hint="a larger dt, a shorter duration" +
+                          (" or fewer robots" if size else "")) from None
     # A non-finite twist anywhere reaches the last pose (cumulative sums carry inf and NaN)
     if not np.isfinite(traj.pose[..., -1, :]).all():
         raise OptionError("the motion overflows: wheel speeds or twists this large leave no finite pose",
@@ -163,6 +174,16 @@ def _initial(initial: Any, size: int | None) -> np.ndarray:
     if not ok or not np.all(np.isfinite(eta0)):
         raise OptionError(f"initial pose must be 3 finite numbers {shape}, got {initial!r:.60}", source="initial")
     return eta0 if size is None else np.array(np.broadcast_to(eta0, (size, 3)))
+
+
+def _rows(inp: Input, duration: float | None, dt: float) -> int:
+    """N, the run's steps, known before any work (a schedule's to the step above)."""
+    if duration is not None:
+        return step_count(duration, dt)
+    if isinstance(inp, (WheelSpeeds, Twists)):
+        rows = inp.omega if isinstance(inp, WheelSpeeds) else inp.twist
+        return int(rows.shape[-2]) if inp.per_step else step_count(DEFAULT_DURATION, dt)
+    return max(1, math.ceil(inp.duration / dt - GRID_TOL))
 
 
 def _steps_of(inp: Input, duration: float | None, dt: float) -> int | None:

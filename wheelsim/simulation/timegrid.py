@@ -13,6 +13,11 @@ from ..errors import OptionError, shown
 
 MAX_STEPS = 50_000_000
 """Most steps one run may have: (N+1) poses, twists and wheel speeds are ~3 GB there."""
+MAX_VALUES = 950_000_000
+"""Most numbers one run may hold, 7.1 GiB of doubles: MAX_STEPS steps of the 4-wheel
+mecanum's 19 columns (:func:`~wheelsim.simulation.trajectory.column_bound`: t..r, omega_, cmd_
+and slip_ of each wheel). A robot with more columns, or a batch, gets proportionally fewer
+steps."""
 DEFAULT_DURATION = 10.0
 """Seconds simulated for constant inputs when no duration is given (the seed's 10 s)."""
 DEFAULT_DT = 0.1
@@ -77,6 +82,20 @@ def step_count(duration: float, dt: float) -> int:
             f"duration {_num(total)} s is not a whole number of steps of dt {_num(step)} s ({ratio:.10g} steps){why}",
             source="dt", hint=f"e.g. dt={total / near:.6g} ({near} steps) or duration={near * step:.6g}")
     return steps
+
+
+def check_values(steps: int, columns: int, batch: int, source: str) -> None:
+    """Refuse (OptionError naming ``source``) a run whose ``steps`` rows of ``columns`` numbers, for
+    ``batch`` robots, are more than :data:`MAX_VALUES`: before anything that size is allocated."""
+    values = batch * steps * columns
+    if values > MAX_VALUES:
+        fit = MAX_VALUES // max(1, batch * columns)
+        who = f"{batch:,} robots x " if batch > 1 else ""
+        raise OptionError(f"{who}{steps:,} steps x {columns} columns are {values:,} numbers "
+                          f"({values * 8 / 2**30:.3g} GiB); at most {MAX_VALUES:,} are allowed in one run",
+                          source=source, hint=f"at most {fit:,} steps " + ("for this batch" if batch > 1 else
+                                                                           "for this robot") +
+                          ": a larger dt, a shorter duration" + (" or fewer robots" if batch > 1 else ""))
 
 
 def time_grid(duration: float, dt: float) -> np.ndarray:

@@ -14,6 +14,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import OptionError
+from ..kinematics.limits import Limits
+from ..model.robot import Robot
 
 BASE_COLUMNS = ("t", "x", "y", "psi", "u", "v", "r")
 
@@ -135,3 +137,17 @@ class Trajectory:
         if self.swivel is not None:
             cols += [f"swivel_{w}" for w in self.castor_wheels]
         return cols
+
+
+def column_bound(robot: Robot) -> int:
+    """The CSV columns of a run of ``robot`` (:meth:`Trajectory.columns`), at most.
+
+    t, x, y, psi, u, v, r; per driven wheel omega_ and slip_, and cmd_ when the robot has a
+    motor or steering limit; per fixed or steered wheel side_slip_ (and steer_ when steered);
+    per castor swivel_. slip_ and cmd_ are absent from a run whose wheels cannot fight or whose
+    commands no limit changed.
+    """
+    w = robot.arrays()
+    driven = int(w.driven.sum())
+    return 7 + (3 if Limits.of(robot).any else 2) * driven + int(w.sliding.sum()) + int(w.steered.sum()) \
+        + int(w.castor.sum())
