@@ -4,6 +4,7 @@ text of awkward numbers (shortest round-trip form, as Python's repr writes it)."
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -119,3 +120,26 @@ def test_every_keeps_every_kth_row_and_the_last(tmp_path) -> None:
     assert some == [every[0], every[1], every[5], every[9], every[11]]  # header, rows 0, 4, 8 and the last, 10
     write_csv(traj, tmp_path / "five.csv", every=5)
     assert len((tmp_path / "five.csv").read_text().splitlines()) == 1 + 3  # rows 0, 5, 10: the last not doubled
+
+
+def test_read_csv_checks_the_robot_it_is_given(tmp_path) -> None:
+    """A Robot given to read_csv must be the run's: its driven wheels are the CSV's omega_
+    columns. A name is a label; anything else is refused in the API's words."""
+    import wheelsim
+    from wheelsim.errors import OptionError, TrajectoryFileError
+
+    mecanum, diff = wheelsim.load_robot("robots/mecanum.yaml"), wheelsim.load_robot("robots/differential.yaml")
+    path = tmp_path / "m.csv"
+    wheelsim.write_csv(wheelsim.simulate(mecanum, omega=[1, 1, 1, 1], duration=0.2), path)
+    traj = wheelsim.read_csv(path, robot=mecanum)
+    assert traj.robot == "mecanum" and traj.wheels == ("front_left", "rear_left", "rear_right", "front_right")
+    with pytest.raises(TrajectoryFileError, match="not the driven wheels of robot 'differential' \\(left, right\\)") \
+            as info:
+        wheelsim.read_csv(path, robot=diff)
+    assert info.value.source == str(path) and info.value.line == 1
+    with pytest.raises(OptionError) as bad:
+        wheelsim.read_csv(path, robot=5)  # type: ignore[arg-type]
+    assert bad.value.source == "robot"
+    with pytest.raises(OptionError) as nowhere:
+        wheelsim.write_csv(traj, 5)  # type: ignore[arg-type]
+    assert nowhere.value.source == "path"

@@ -75,13 +75,7 @@ def _load(csv: str, robot: str) -> tuple[Trajectory, Robot]:
     from ..output.csvfile import read_csv
 
     bot = load_robot(robot)
-    traj = read_csv(csv, robot=bot.name)
-    driven = tuple(w.name for w in bot.wheels if w.driven)
-    if tuple(traj.wheels) != driven:
-        raise OptionError(f"the CSV's wheels ({', '.join(traj.wheels) or 'none'}) are not the driven wheels of "
-                          f"robot {bot.name!r} ({', '.join(driven) or 'none'})", source=csv,
-                          hint=f"give the robot file the run was made with (--robot; not {robot})")
-    return traj, bot
+    return read_csv(csv, robot=bot), bot
 
 
 @app.command("plot")

@@ -124,7 +124,7 @@ def make_path(xy: Any, psi: Any = None, source: str = "path") -> Path:
 
 def load_path(path: str | os.PathLike[str]) -> Path:
     """Read a path file: ``.csv`` (header with x, y and optionally psi) or ``.yaml``/``.yml``."""
-    source = textfile.input_path(path, PathFileError, "path file")
+    source = textfile.file_path(path, PathFileError, "path file")
     if source.lower().endswith((".yaml", ".yml")):
         return _yaml_path(source)
     return _csv_path(source)

@@ -11,7 +11,7 @@ from pydantic import ValidationError
 
 from ..errors import RobotFileError, WheelsimError, shown
 from .robot import Body, Robot, Skid, Wheel
-from .textfile import input_path
+from .textfile import file_path
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
 _FIELDS: dict[str, set[str]] = {
@@ -24,7 +24,7 @@ _FIELDS: dict[str, set[str]] = {
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
     """Read and validate a robot file. Raises :class:`RobotFileError` naming file, field, line."""
-    source = input_path(path, RobotFileError, "robot file")
+    source = file_path(path, RobotFileError, "robot file")
     return parse_robot(read_text(source, RobotFileError, "robot file"), source)
 
 

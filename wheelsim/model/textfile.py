@@ -15,7 +15,7 @@ import stat
 from ..errors import WheelsimError, shown
 
 
-def input_path(path: object, error: type[WheelsimError], what: str, param: str = "path") -> str:
+def file_path(path: object, error: type[WheelsimError], what: str, param: str = "path") -> str:
     """``path`` (str or os.PathLike) as the str that names the file in messages; anything
     else, bytes paths included, refused with ``error`` naming the API parameter ``param``."""
     a = article(what)
@@ -35,7 +35,7 @@ def read_text(path: str | os.PathLike[str], error: type[WheelsimError], what: st
     ``what`` names the file's role in messages ("robot file", "encoder log"); ``note`` is
     added to the too-large message ("a robot file is a few KiB").
     """
-    source = input_path(path, error, what)
+    source = file_path(path, error, what)
     if not source:
         raise error(f"no {what} given: the path is empty", source="''")
     a = article(what)

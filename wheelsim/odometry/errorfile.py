@@ -30,7 +30,7 @@ from pydantic_core import PydanticCustomError
 from ..errors import ErrorFileError
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import did_you_mean, translate
-from ..model.textfile import input_path
+from ..model.textfile import file_path
 from ..model.yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
 PARAMETERS = ("a", "theta", "dx", "dy", "phi")
@@ -207,7 +207,7 @@ def _known_at(path: Path) -> set[str]:
 
 def load_errors(path: str | os.PathLike[str]) -> ErrorModel:
     """Read and validate an error file. Raises :class:`ErrorFileError` naming file, field, line."""
-    source = input_path(path, ErrorFileError, "error file", "errors")
+    source = file_path(path, ErrorFileError, "error file", "errors")
     return parse_errors(read_text(source, ErrorFileError, "error file"), source)
 
 

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import LogFileError
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import did_you_mean
-from ..model.textfile import input_path, is_number, number, plain, read_text
+from ..model.textfile import file_path, is_number, number, plain, read_text
 
 KINDS = ("angle", "ticks", "omega")
 MAX_LOG_BYTES = 1 << 30
@@ -81,7 +81,7 @@ class EncoderLog:
 def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | None = None,
              need_truth: bool = False) -> EncoderLog:
     """Read an encoder log for ``robot``; ``counter_bits`` (16 or 32) unwraps tick counters."""
-    source = input_path(path, LogFileError, "encoder log")
+    source = file_path(path, LogFileError, "encoder log")
     if counter_bits is not None and counter_bits not in COUNTER_BITS:
         raise LogFileError(f"counter width must be 16 or 32 bits, got {counter_bits}", source="counter_bits")
     header, data = _read_table(source)

@@ -14,7 +14,8 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from ..errors import OptionError, OutputError, TrajectoryFileError
-from ..model.textfile import input_path, is_number, number, plain, read_text
+from ..model.robot import Robot
+from ..model.textfile import file_path, is_number, number, plain, read_text
 from ..simulation.trajectory import BASE_COLUMNS, Trajectory
 from .atomic import atomic_file
 
@@ -49,7 +50,7 @@ def write_csv(traj: Trajectory, path: str | os.PathLike[str],
                           source="traj")
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
         raise OptionError(f"must be a whole number of rows, at least 1, got {every!r}", source="every")
-    target = os.fspath(path)
+    target = file_path(path, OptionError, "CSV")
     if traj.batch_size is not None:
         raise OutputError(f"a CSV holds one robot's run, and this is a batch of {traj.batch_size}",
                           source=target, hint="write one member: write_csv(traj.member(i), path)")
@@ -162,14 +163,17 @@ def _fast_path_agrees() -> bool:
         return False
 
 
-def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
+def read_csv(path: str | os.PathLike[str], robot: str | Robot = "") -> Trajectory:
     """Read a CSV written by :func:`write_csv` back into a Trajectory.
 
-    The robot's name is not in the file (the CSV stays a plain table); pass it as
-    ``robot``. Wheel names come from the ``omega_`` columns. Raises TrajectoryFileError naming
+    The robot is not in the file (the CSV stays a plain table): pass its name as ``robot``, or
+    the Robot itself, whose driven wheels the CSV's ``omega_`` columns must then be (file
+    order). Wheel names come from the ``omega_`` columns. Raises TrajectoryFileError naming
     the file and line for anything malformed.
     """
-    source = input_path(path, TrajectoryFileError, "trajectory CSV")
+    if not isinstance(robot, (str, Robot)):
+        raise OptionError(f"expected a robot's name or a Robot, got {type(robot).__name__}", source="robot")
+    source = file_path(path, TrajectoryFileError, "trajectory CSV")
     header_text, _, body = read_text(source, TrajectoryFileError, "trajectory CSV", MAX_CSV_BYTES).partition("\n")
     header = header_text.strip().split(",")
     groups = _parse_header(header, source)
@@ -200,7 +204,15 @@ def read_csv(path: str | os.PathLike[str], robot: str = "") -> Trajectory:
         names = groups[prefix]
         arrays[prefix] = data[:, c:c + len(names)].copy() if names else None
         c += len(names)
-    return Trajectory(robot, tuple(groups["omega_"]), data[:, 0].copy(), data[:, 1:4].copy(), data[:, 4:7].copy(),
+    wheels = tuple(groups["omega_"])
+    if isinstance(robot, Robot):
+        driven = tuple(w.name for w in robot.wheels if w.driven)
+        if wheels != driven:
+            raise TrajectoryFileError(f"the CSV's wheels ({', '.join(wheels) or 'none'}) are not the driven wheels "
+                                      f"of robot {robot.name!r} ({', '.join(driven) or 'none'})", source=source,
+                                      line=1, hint="give the robot file the run was made with")
+    name = robot.name if isinstance(robot, Robot) else robot
+    return Trajectory(name, wheels, data[:, 0].copy(), data[:, 1:4].copy(), data[:, 4:7].copy(),
                       arrays["omega_"] if arrays["omega_"] is not None else np.empty((len(data), 0)),
                       arrays["slip_"], tuple(groups["side_slip_"]), arrays["side_slip_"],
                       tuple(groups["steer_"]), arrays["steer_"], tuple(groups["swivel_"]), arrays["swivel_"],

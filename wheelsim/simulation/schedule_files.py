@@ -128,7 +128,7 @@ def load_schedule(path: str | os.PathLike[str], interp: str | None = None) -> Sc
     ``interp`` (``hold`` / ``linear``) overrides a CSV file's own setting; YAML segments
     are always held, so asking them for ``linear`` is refused.
     """
-    source = textfile.input_path(path, ScheduleError, "schedule", "schedule")
+    source = textfile.file_path(path, ScheduleError, "schedule", "schedule")
     if source.lower().endswith(".csv"):
         # a recorded command table: ten minutes at 100 Hz is already over a YAML file's 1 MiB
         text = textfile.read_text(source, ScheduleError, "schedule", MAX_CSV_BYTES)
