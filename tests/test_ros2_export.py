@@ -11,6 +11,7 @@ steering_controllers_library/src/steering_kinematics.cpp (update_from_velocity).
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 
@@ -363,3 +364,23 @@ def test_cli_writes_the_file_and_refuses_in_one_line(tmp_path) -> None:
     assert bad.returncode == 1 and bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
     assert bad.stderr.startswith("wheelsim: error: robots/mecanum.yaml: robot 'mecanum' cannot be exported")
     assert not (tmp_path / "m.yaml").exists()
+
+
+def test_out_as_a_folder_and_a_refusal_that_leaves_no_folder(tmp_path, capsys) -> None:
+    """--out DIR/ is a folder, as run's --out DIR: the file is DIR/<robot name>_ros2.yaml (it was an
+    error that left DIR behind, empty). A refused export creates no folder at all."""
+    from tests.cli_helpers import run_main
+
+    folder = tmp_path / "o_exp"
+    code, out, err = run_main(["export", "robots/differential.yaml", "--to", "ros2", "--out", f"{folder}/"], capsys)
+    assert code == 0 and err == "", err
+    assert out == f"wrote: {folder}/differential_ros2.yaml\n"
+    params = yaml.safe_load((folder / "differential_ros2.yaml").read_text())["diff_drive_controller"]["ros__parameters"]
+    # robots/differential.yaml: wheels at dy = +-0.2 m, a = 0.3 m
+    assert (params["wheel_separation"], params["wheel_radius"]) == (0.4, 0.3)
+    code, out, err = run_main(["export", "robots/car.yaml", "--to", "ros2", "--out", str(folder)], capsys)
+    assert code == 0 and out == f"wrote: {folder}/car_ros2.yaml\n", err  # an existing folder, no slash
+    for given in (f"{tmp_path}/new/", f"{tmp_path}/new2/m.yaml"):
+        code, out, err = run_main(["export", "robots/mecanum.yaml", "--to", "ros2", "--out", given], capsys)
+        assert code == 1 and "cannot be exported" in err, err
+    assert sorted(os.listdir(tmp_path)) == ["o_exp"]

@@ -7,6 +7,7 @@ youBot-sized mecanum base).
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -127,9 +128,9 @@ def test_a_castor_swivel_is_not_a_wheel() -> None:
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint><link name="knuckle"/></robot>"""
     robot = read_urdf(swivel, "swivel.urdf")
     assert [w.name for w in robot.wheels] == ["l", "r"]
-    assert any("'swivel'" in n and "not a wheel" in n for n in robot.notes)
+    assert [n for n in robot.warnings if "'swivel'" in n and "not a wheel" in n]  # the CLI prints warnings
     assert any("'steer' (revolute) is not followed" in n for n in robot.notes)
-    assert "# note: joint 'swivel'" in robot_yaml(robot, "swivel.urdf")
+    assert "# warning: joint 'swivel'" in robot_yaml(robot, "swivel.urdf")
 
 
 def test_without_the_parser_it_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch,
@@ -227,7 +228,8 @@ def test_joints_that_become_one_wheel_name_are_the_urdfs_fault(tmp_path: Path, c
     path = tmp_path / "twins.urdf"
     path.write_text(_two_wheels("a b", "a_b"))
     out = tmp_path / "out.yaml"
-    _refused(capsys, ["import", str(path), "--out", str(out)], f"{path}: joint 'a_b'", "joints 'a b' and 'a_b'")
+    line = _line_of(path.read_text(), '<joint name="a_b"')
+    _refused(capsys, ["import", str(path), "--out", str(out)], f"{path}:{line}: joint 'a_b'", "joints 'a b' and 'a_b'")
     assert not out.exists()
     code, _, err = run_main(["import", str(path), "--out", str(out)], capsys)
     assert "out.yaml" not in err, err
@@ -245,3 +247,194 @@ def test_names_with_line_breaks_stay_inside_their_comments(tmp_path: Path, capsy
     text = out.read_text()
     assert "lw\\nname: evil\\x85x\\u2028y\\rz" in text
     assert not any(line.startswith("name: evil") for line in text.splitlines())
+
+
+BURGER = (URDF / "turtlebot3_burger.urdf").read_text()
+LEFT_PARENT = '<parent link="base_link"/>\n    <child link="wheel_left_link"/>'
+LEFT_AXIS = '<axis xyz="0 0 1"/>'  # the first axis in the file is wheel_left_joint's
+
+
+def _line_of(text: str, needle: str) -> int:
+    """The 1-based line of ``needle``'s first occurrence in ``text``."""
+    return text[:text.index(needle)].count("\n") + 1
+
+
+def _write(tmp_path: Path, name: str, text: str) -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("name,text,joint,words", [
+    ("cycle.urdf", BURGER.replace("</robot>", '<joint name="loop" type="fixed"><parent link="wheel_left_link"/>'
+                                  '<child link="base_footprint"/></joint></robot>'),
+     "loop", ["'base_joint', 'wheel_left_joint', 'loop' form a loop"]),
+    ("twoparents.urdf", BURGER.replace("</robot>", '<joint name="twoparents" type="fixed"><parent link="base_scan"/>'
+                                       '<child link="wheel_left_link"/></joint></robot>'),
+     "twoparents", ["link 'wheel_left_link' already hangs from joint 'wheel_left_joint'", "one parent"]),
+    ("chain.urdf", BURGER.replace(LEFT_PARENT, LEFT_PARENT.replace("base_link", "wheel_right_link")),
+     "wheel_left_joint", ["hangs from link 'wheel_right_link'", "turns with wheel joint 'wheel_right_joint'"]),
+    ("samejoint.urdf", BURGER.replace('<joint name="wheel_right_joint"', '<joint name="wheel_left_joint"'),
+     "wheel_left_joint", ["two joints have the same name 'wheel_left_joint'"]),
+    ("samelink.urdf", BURGER.replace('<link name="base_scan">', '<link name="base_link">').replace(
+        '<child link="base_scan"/>', '<child link="base_link"/>'), None, ["two links have the same name 'base_link'"]),
+])
+def test_invalid_trees_are_refused_naming_the_joint_and_its_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                                 name: str, text: str, joint: str | None,
+                                                                 words: list[str]) -> None:
+    """A loop, a link with two parents, a wheel on another wheel's link, two joints (links) of one
+    name: each refused at the joint that makes it so (the last one in the file), with its line."""
+    path = _write(tmp_path, name, text)
+    out = tmp_path / "new" / "out.yaml"
+    tag, name = ("link", "base_link") if joint is None else ("joint", joint)
+    last = text.rindex(f'<{tag} name="{name}"')  # the joint (link) that makes the tree invalid is the later one
+    where = f"{path}:{text[:last].count(chr(10)) + 1}: {tag} '{name}'"
+    _refused(capsys, ["import", str(path), "--out", str(out)], where, *words)
+    assert not out.parent.exists()  # nothing written, not even the folder
+
+
+def _warnings(err: str) -> list[str]:
+    lines = err.splitlines()
+    assert all(line.startswith("wheelsim: warning: ") for line in lines), err
+    return lines
+
+
+def test_a_tilted_wheel_is_warned_about_and_counted(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The left axis tilted 45 degrees: not a wheel, said on stderr (one line) and in the file, and that
+    1 of the 2 continuous joints became a wheel. The right wheel keeps the URDF's numbers."""
+    path = _write(tmp_path, "tilt.urdf", BURGER.replace(LEFT_AXIS, '<axis xyz="0 0.7 0.7"/>', 1))
+    out = tmp_path / "tilt.yaml"
+    code, stdout, err = run_main(["import", str(path), "--out", str(out)], capsys)
+    assert code == 0 and stdout == f"wrote: {out}\n", err
+    tilt, count = _warnings(err)
+    assert f"{path}: joint 'wheel_left_joint' turns about an axis 45 deg from horizontal" in tilt
+    assert count == f"wheelsim: warning: {path}: 1 of the URDF's 2 continuous joints became wheels " \
+                    "(the others: see the warnings above)"
+    assert "# warning: joint 'wheel_left_joint' turns about an axis 45 deg" in out.read_text()
+    (wheel,) = wheelsim.load_robot(out).wheels
+    assert (wheel.name, wheel.a, wheel.dx, wheel.dy) == ("wheel_right_joint", 0.033, 0.0, -0.08)
+
+
+def test_wheels_below_steering_and_castor_joints_are_warned_about(capsys: pytest.CaptureFixture[str],
+                                                                   tmp_path: Path) -> None:
+    """A car-like URDF: two rear wheels on the base, a front wheel below a revolute steering joint, and a
+    castor wheel below its vertical swivel. Two wheels; three warnings and the count on stderr."""
+    wheel = ('<joint name="{j}" type="continuous"><parent link="{p}"/><child link="{j}_l"/><origin xyz="{x} {y} 0"/>'
+             '<axis xyz="0 1 0"/></joint><link name="{j}_l"><collision><geometry><sphere radius="0.1"/></geometry>'
+             '</collision></link>')
+    text = ('<robot name="car"><link name="base_link"/><link name="knuckle"/><link name="fork"/>'
+            + wheel.format(j="rl", p="base_link", x=0, y=0.3) + wheel.format(j="rr", p="base_link", x=0, y=-0.3)
+            + '<joint name="steer" type="revolute"><parent link="base_link"/><child link="knuckle"/><origin xyz="1 0 0"/>'
+              '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+            + wheel.format(j="front", p="knuckle", x=0, y=0)
+            + '<joint name="swivel" type="continuous"><parent link="base_link"/><child link="fork"/>'
+              '<origin xyz="-0.5 0 0"/><axis xyz="0 0 1"/></joint>'
+            + wheel.format(j="castor", p="fork", x=-0.05, y=0) + "</robot>")
+    path = _write(tmp_path, "car.urdf", text)
+    code, stdout, err = run_main(["import", str(path)], capsys)
+    assert code == 0, err
+    assert [(w.name, w.dx, w.dy) for w in wheelsim.parse_robot(stdout).wheels] == [("rl", 0.0, 0.3), ("rr", 0.0, -0.3)]
+    lines = _warnings(err)
+    assert len(lines) == 4, err
+    assert "joint 'front' (continuous) hangs below joint 'steer' (revolute)" in lines[0]
+    assert "joint 'swivel' turns about an axis 90 deg from horizontal" in lines[1]
+    assert "joint 'castor' (continuous) hangs below joint 'swivel' (continuous, not a wheel)" in lines[2]
+    assert "2 of the URDF's 5 continuous joints became wheels" in lines[3]
+
+
+def test_a_mimic_wheel_is_imported_as_its_own_wheel_with_a_warning(tmp_path: Path,
+                                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    text = BURGER.replace(LEFT_AXIS, LEFT_AXIS + '<mimic joint="wheel_right_joint" multiplier="-1"/>', 1)
+    code, stdout, err = run_main(["import", str(_write(tmp_path, "mimic.urdf", text))], capsys)
+    assert code == 0, err
+    (line,) = _warnings(err)
+    assert "joint 'wheel_left_joint' mimics joint 'wheel_right_joint' (multiplier -1, offset 0 rad)" in line
+    assert "a robot file cannot tie one wheel's speed to another's" in line
+    robot = wheelsim.parse_robot(stdout)
+    assert [(w.name, w.a, w.dy) for w in robot.wheels] == [("wheel_left_joint", 0.033, 0.08),
+                                                           ("wheel_right_joint", 0.033, -0.08)]
+    assert "# warning: joint 'wheel_left_joint' mimics" in stdout
+
+
+WHEEL_ORIGIN = '<origin xyz="0.0 0.08 0.023" rpy="-1.57 0 0"/>'
+
+
+@pytest.mark.parametrize("old,new,where,words", [
+    ('radius="0.033"', 'radius="nan"', "link 'wheel_left_link'", "collision cylinder radius (nan) is not finite"),
+    (WHEEL_ORIGIN, WHEEL_ORIGIN.replace("-1.57 0 0", "-1.57 0 nan"), "joint 'wheel_left_joint'",
+     "origin rpy (-1.57, 0, nan) is not finite"),
+    (WHEEL_ORIGIN, WHEEL_ORIGIN.replace("0.0 0.08", "0.0 1e400"), "joint 'wheel_left_joint'",
+     "origin xyz (0, inf, 0.023) is not finite"),
+    (LEFT_AXIS, '<axis xyz="0 -inf 1"/>', "joint 'wheel_left_joint'", "axis xyz (0, -inf, 1) is not finite"),
+    ('<box size="0.140 0.140 0.143"/>', '<box size="0.140 inf 0.143"/>', "link 'base_link'",
+     "collision box size (0.14, inf, 0.143) is not finite"),
+])
+def test_numbers_that_are_not_finite_are_refused_with_no_warning(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                                 old: str, new: str, where: str, words: str) -> None:
+    import warnings
+
+    text = BURGER.replace(old, new, 1)
+    path = _write(tmp_path, "nan.urdf", text)
+    tag = where.split()[0]
+    line = text[:text.index(f'<{tag} name="{where.split(chr(39))[1]}"')].count("\n") + 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a RuntimeWarning from numpy would be raised, and fail the test
+        _refused(capsys, ["import", str(path)], f"{path}:{line}: {where}: {words}")
+
+
+def test_an_origin_beyond_floating_point_warns_nothing_in_a_fresh_process(tmp_path: Path) -> None:
+    """`python -W error`: xyz 1e400 refused in one line, no RuntimeWarning (it leaked from the matmul); two
+    finite origins of 1e308 in a row overflow when composed: refused, no warning either."""
+    import subprocess
+
+    inf = _write(tmp_path, "inf.urdf", BURGER.replace(WHEEL_ORIGIN, WHEEL_ORIGIN.replace("0.0 0.08", "0.0 1e400"), 1))
+    far = _write(tmp_path, "far.urdf", BURGER.replace('<origin xyz="0.0 0.0 0.010" rpy="0 0 0"/>',
+                                                      '<origin xyz="0 -1e308 0" rpy="0 0 0"/>').replace(
+        WHEEL_ORIGIN, WHEEL_ORIGIN.replace("0.0 0.08", "0.0 -1e308"), 1))
+    for path, words in ((inf, "origin xyz (0, inf, 0.023) is not finite"), (far, "overflow floating point")):
+        run = subprocess.run([sys.executable, "-W", "error", "-m", "wheelsim", "import", str(path), "--base",
+                              "base_footprint"], capture_output=True, text=True)
+        assert run.returncode == 1 and run.stdout == "", run.stderr
+        assert run.stderr.count("\n") == 1 and run.stderr.startswith(f"wheelsim: error: {path}"), run.stderr
+        assert words in run.stderr, run.stderr
+
+
+@pytest.mark.parametrize("old,new,found", [
+    ('radius="0.033"', 'radius="${r}"', "'${'"),
+    ("<robot name=\"turtlebot3_burger\">", '<robot name="t" xmlns:xacro="http://www.ros.org/wiki/xacro">',
+     "'xmlns:xacro'"),
+    ("</robot>", '<xacro:include filename="wheel.xacro"/></robot>', "'<xacro:'"),
+    ('radius="0.033"', 'radius="$(arg r)"', "'$('"),
+])
+def test_xacro_input_says_to_run_xacro_first(tmp_path: Path, capsys: pytest.CaptureFixture[str], old: str, new: str,
+                                             found: str) -> None:
+    text = BURGER.replace(old, new, 1)
+    path = _write(tmp_path, "robot.urdf.xacro", text)
+    _refused(capsys, ["import", str(path)], f"{path}:{_line_of(text, new)}: this is xacro, not plain URDF (it has {found})",
+             "run xacro first")
+
+
+def test_xacro_syntax_inside_a_comment_is_plain_urdf(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, "c.urdf", BURGER.replace("<robot ", "<!-- made from ${name}.xacro by <xacro:macro> -->\n<robot "))
+    code, stdout, err = run_main(["import", str(path)], capsys)
+    assert code == 0 and err == "", err
+    assert len(wheelsim.parse_robot(stdout).wheels) == 2
+
+
+def test_a_wheel_named_twice_in_wheels_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    burger = str(URDF / "turtlebot3_burger.urdf")
+    _refused(capsys, ["import", burger, "--type", "roller", "--phi", "45", "--wheels", "wheel_left_joint,wheel_left_joint"],
+             "--wheels: 'wheel_left_joint' is named twice")
+    _refused(capsys, ["import", burger, "--type", "roller", "--phi", "45", "--wheels", "wheel_left_joint,"],
+             "--wheels: name 2 is empty")
+
+
+def test_out_as_a_folder_is_named_after_the_robot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """--out DIR/ (created) or an existing folder: DIR/<the URDF's robot name>.yaml, as run --out DIR names its files."""
+    folder = tmp_path / "new"
+    for given in (f"{folder}/", str(folder)):
+        code, stdout, err = run_main(["import", str(URDF / "husky.urdf"), "--out", given], capsys)
+        assert code == 0, err
+        assert stdout.startswith(f"wrote: {os.path.join(given, 'husky.yaml')}")
+        assert os.listdir(folder) == ["husky.yaml"]
+    assert len(wheelsim.load_robot(folder / "husky.yaml").wheels) == 4

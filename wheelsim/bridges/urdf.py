@@ -48,7 +48,7 @@ class UrdfWheel:
 
 @dataclass(frozen=True)
 class UrdfRobot:
-    """What ``wheelsim import`` read: name, base link, wheels, optional body box and notes."""
+    """What ``wheelsim import`` read: name, base link, wheels, optional body box, notes and warnings."""
 
     name: str
     base: str
@@ -56,6 +56,9 @@ class UrdfRobot:
     body: tuple[float, float, float, float] | None  # length, width, dx, dy (m)
     body_note: str
     notes: tuple[str, ...]
+    warnings: tuple[str, ...] = ()
+    """What the user must hear (on stderr from the command line; in the file too): continuous
+    joints that did not become wheels, wheels that mimic another joint."""
 
 
 def _parser() -> Any:
@@ -73,11 +76,13 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
 
     ``roller`` maps wheel (joint) names to roller angles phi (degrees) for wheels imported
     as ``roller``; ``roller_all`` gives every wheel that angle. Others are ``fixed``.
-    Raises :class:`UrdfError` naming the file, and the joint or link where it knows it.
+    Raises :class:`UrdfError` naming the file, and the joint or link where it knows it: for
+    xacro input, an invalid tree (a link with two parents, a loop, two joints or links of one
+    name), a number that is not finite, and a wheel hung from another wheel's link.
+    Continuous joints that do not become wheels, and wheels that ``<mimic>`` another joint,
+    are in the result's ``warnings``.
     """
-    if "<!ENTITY" in text:
-        raise UrdfError("the URDF declares XML entities, which wheelsim does not expand", source=source,
-                        hint="expand the file first (e.g. xacro) into plain URDF")
+    _check_plain(text, source)
     urdf, xmlr = _parser()
     messages: list[str] = []
     saved = (xmlr.on_error, xmlr.core.on_error)
@@ -92,14 +97,31 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
     links = {link.name: link for link in model.links}
     if not links:
         raise UrdfError("the URDF has no links", source=source)
+    lines = _Lines(text)
+    parent_of = _check_tree(model, links, source, lines)
+    _check_finite(model, source, lines)
     if base is None:
         base = "base_link" if "base_link" in links else model.get_root()
     if base not in links:
         raise UrdfError(f"no link named {base!r}", source=source, field="--base",
                         hint="links: " + ", ".join(sorted(links)[:12]))
+    try:
+        # finite inputs can still overflow when composed (1e308 + 1e308): refused, never a RuntimeWarning
+        with np.errstate(all="raise"):
+            return _robot(model, links, parent_of, base, source, lines, roller, roller_all)
+    except (FloatingPointError, OverflowError, np.linalg.LinAlgError):
+        raise UrdfError("its joint origins overflow floating point when composed into the base frame",
+                        source=source, hint="write the origins in metres and radians of a real robot") from None
+
+
+def _robot(model: Any, links: dict[str, Any], parent_of: dict[str, Any], base: str, source: str, lines: _Lines,
+           roller: dict[str, float] | None, roller_all: float | None) -> UrdfRobot:
+    """The wheels of the body of ``base``, the notes and the warnings (the tree already checked)."""
     frames, via = _rigid_body(model, base)
     wheels: list[UrdfWheel] = []
     notes: list[str] = []
+    warnings: list[str] = []
+    skipped: dict[str, str] = {}  # continuous joints on the body that are not wheels: why
     for joint in model.joints:
         if joint.parent not in frames or joint.child in frames:
             continue
@@ -109,17 +131,31 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
             continue
         wheel = _wheel(joint, frames[joint.parent], via[joint.parent], links, base, source, roller, roller_all)
         if isinstance(wheel, str):
-            notes.append(wheel)
+            skipped[joint.name] = wheel
         else:
             wheels.append(wheel)
+    by_joint = {w.joint: w for w in wheels}
+    continuous = [j for j in model.joints if j.type == "continuous"]
+    for joint in continuous:
+        if joint.name in by_joint:
+            mimic = getattr(joint, "mimic", None)
+            if mimic is not None:
+                warnings.append(_mimic_warning(joint.name, mimic))
+        elif joint.name in skipped:
+            warnings.append(skipped[joint.name])
+        else:
+            warnings.append(_unreached(joint, frames, parent_of, by_joint, base, source, lines))
     if not wheels:
         raise UrdfError(f"no continuous wheel joint hangs from {base!r} (or a link fixed to it)", source=source,
                         field="--base", hint="name the link the wheels are on with --base")
+    if len(wheels) < len(continuous):
+        warnings.append(f"{len(wheels)} of the URDF's {len(continuous)} continuous joints became wheels "
+                        "(the others: see the warnings above)")
     seen: dict[str, str] = {}
     for w in wheels:
         if w.name in seen:
             raise UrdfError(f"joints {seen[w.name]!r} and {w.joint!r} both become the wheel name {w.name!r}",
-                            source=source, field=f"joint {w.joint!r}",
+                            source=source, field=f"joint {w.joint!r}", line=lines.of("joint", w.joint),
                             hint="rename one of the joints: wheel names are letters, digits, - and _")
         seen[w.name] = w.joint
     if roller:
@@ -129,7 +165,149 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
                             hint="wheels: " + ", ".join(w.name for w in wheels))
     name = NAME_CHARS.sub("_", model.name or "robot")[:64] or "robot"
     body, body_note = _body(links[base], frames[base], base)
-    return UrdfRobot(name, base, tuple(wheels), body, body_note, tuple(notes))
+    return UrdfRobot(name, base, tuple(wheels), body, body_note, tuple(notes), tuple(warnings))
+
+
+def _mimic_warning(joint: str, mimic: Any) -> str:
+    """What a wheel that ``<mimic>``s another joint becomes: an independent wheel, said so."""
+    multiplier = 1.0 if mimic.multiplier is None else float(mimic.multiplier)
+    offset = 0.0 if mimic.offset is None else float(mimic.offset)
+    return (f"joint {joint!r} mimics joint {mimic.joint!r} (multiplier {multiplier:g}, offset {offset:g} rad): "
+            "imported as an independent driven wheel, because a robot file cannot tie one wheel's speed to "
+            f"another's; give it {multiplier:g} x {mimic.joint}'s speed yourself")
+
+
+def _unreached(joint: Any, frames: dict[str, np.ndarray], parent_of: dict[str, Any], wheels: dict[str, UrdfWheel],
+               base: str, source: str, lines: _Lines) -> str:
+    """Why continuous ``joint`` is not on the body of ``base``: the warning, or an error for a wheel
+    carried by another wheel (its position would turn with that wheel: no robot file can say it)."""
+    if joint.child in frames:
+        return f"joint {joint.name!r} (continuous) carries the base link {base!r}: not a wheel of it, not imported"
+    gate = None  # the joint nearest the body on the way up that is not fixed: what holds this one off it
+    link = joint.parent
+    while link not in frames and link in parent_of:
+        above = parent_of[link]
+        if above.type != "fixed":
+            gate = above
+        link = above.parent
+    if link not in frames:
+        return (f"joint {joint.name!r} (continuous) does not hang from {base!r} or a link fixed to it "
+                "(--base names the body): not imported")
+    assert gate is not None  # a chain of fixed joints only would have put joint.parent on the body
+    if gate.name in wheels:
+        raise UrdfError(f"the wheel joint hangs from link {joint.parent!r}, which turns with wheel joint "
+                        f"{gate.name!r}: a wheel carried by another wheel moves as that one spins, which a "
+                        "robot file cannot describe", source=source, field=f"joint {joint.name!r}",
+                        line=lines.of("joint", joint.name),
+                        hint="hang each wheel from the base link or a link fixed to it")
+    kind = "continuous, not a wheel" if gate.type == "continuous" else gate.type
+    return (f"joint {joint.name!r} (continuous) hangs below joint {gate.name!r} ({kind}), which wheelsim does "
+            "not follow (only fixed joints join links to the body): not imported")
+
+
+XACRO = re.compile(r"<xacro:|xmlns:xacro|\$\{|\$\(")
+_COMMENT = re.compile(r"<!--.*?-->", re.S)
+
+
+def _check_plain(text: str, source: str) -> None:
+    """Refuse what is not plain URDF before parsing: xacro (its tags, ``${...}``, ``$(...)``) and entities."""
+    plain = _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)  # same lines, comments blank
+    found = XACRO.search(plain)
+    if found:
+        raise UrdfError(f"this is xacro, not plain URDF (it has {found.group()!r}): wheelsim reads plain URDF",
+                        source=source, line=plain.count("\n", 0, found.start()) + 1,
+                        hint="run xacro first: xacro ROBOT.urdf.xacro > ROBOT.urdf")
+    if "<!ENTITY" in text:
+        raise UrdfError("the URDF declares XML entities, which wheelsim does not expand", source=source,
+                        hint="expand the file first (e.g. xacro) into plain URDF")
+
+
+class _Lines:
+    """Line numbers of a URDF's ``<joint name=...>`` and ``<link name=...>`` elements (comments skipped)."""
+
+    def __init__(self, text: str) -> None:
+        self.text = _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
+
+    def of(self, tag: str, name: str, nth: int = 0) -> int | None:
+        """The line of the ``nth`` (0-based) ``<tag name="name">``, or None (a name written with escapes)."""
+        pattern = re.compile(rf"<{tag}\b[^>]*?\bname\s*=\s*(\"{re.escape(name)}\"|'{re.escape(name)}')")
+        for i, found in enumerate(pattern.finditer(self.text)):
+            if i == nth:
+                return self.text.count("\n", 0, found.start()) + 1
+        return None
+
+
+def _check_tree(model: Any, links: dict[str, Any], source: str, lines: _Lines) -> dict[str, Any]:
+    """Refuse what is not a URDF tree; returns {link: the joint it hangs from}.
+
+    A URDF's links form a tree: names unique, each joint's links present, each link the child
+    of at most one joint, and no loop.
+    """
+    for tag, items in (("link", model.links), ("joint", model.joints)):
+        named: set[str] = set()
+        for item in items:
+            if item.name in named:
+                raise UrdfError(f"two {tag}s have the same name {item.name!r}", source=source,
+                                field=f"{tag} {item.name!r}", line=lines.of(tag, item.name, 1),
+                                hint=f"give each {tag} its own name")
+            named.add(item.name)
+    parent_of: dict[str, Any] = {}
+    for joint in model.joints:
+        for end in (joint.parent, joint.child):
+            if end not in links:
+                raise UrdfError(f"link {end!r} of joint {joint.name!r} is missing", source=source,
+                                field=f"joint {joint.name!r}", line=lines.of("joint", joint.name))
+        if joint.child in parent_of:
+            raise UrdfError(f"link {joint.child!r} already hangs from joint {parent_of[joint.child].name!r}: "
+                            "a link has one parent in a URDF (its links form a tree)", source=source,
+                            field=f"joint {joint.name!r}", line=lines.of("joint", joint.name))
+        parent_of[joint.child] = joint
+    order = {joint.name: i for i, joint in enumerate(model.joints)}
+    done: set[str] = set()
+    for start in links:
+        path: list[str] = []
+        link = start
+        while link in parent_of and link not in done and link not in path:
+            path.append(link)
+            link = parent_of[link].parent
+        if link in path:  # walked back onto itself: the joints from there on form a loop
+            loop = [parent_of[x] for x in path[path.index(link):]]
+            last = max(loop, key=lambda j: order[j.name])  # the one the file adds last closes it
+            raise UrdfError(f"joints {', '.join(repr(j.name) for j in sorted(loop, key=lambda j: order[j.name]))} "
+                            "form a loop: a URDF's links form a tree", source=source, field=f"joint {last.name!r}",
+                            line=lines.of("joint", last.name))
+        done.update(path)
+    return parent_of
+
+
+def _check_finite(model: Any, source: str, lines: _Lines) -> None:
+    """Refuse a NaN or infinite number (``nan``, ``inf``, ``1e400``) in what import reads."""
+    def check(values: Any, what: str, tag: str, name: str) -> None:
+        if values is None:
+            return
+        numbers = [float(v) for v in (values if isinstance(values, (list, tuple)) else [values])]
+        if not all(math.isfinite(v) for v in numbers):
+            huge = "; a number beyond 1.8e308, such as 1e400, reads as infinite" if any(map(math.isinf, numbers)) else ""
+            raise UrdfError(f"{what} ({', '.join(f'{v:g}' for v in numbers)}) is not finite", source=source,
+                            field=f"{tag} {name!r}", line=lines.of(tag, name),
+                            hint="write finite numbers, in metres and radians" + huge)
+
+    def pose(origin: Any, what: str, tag: str, name: str) -> None:
+        if origin is not None:
+            check(origin.xyz, f"{what}origin xyz", tag, name)
+            check(origin.rpy, f"{what}origin rpy", tag, name)
+
+    for joint in model.joints:
+        pose(joint.origin, "", "joint", joint.name)
+        check(joint.axis, "axis xyz", "joint", joint.name)
+    for link in model.links:
+        for kind, shapes in (("collision", link.collisions), ("visual", link.visuals)):
+            for shape in shapes or []:
+                pose(shape.origin, f"{kind} ", "link", link.name)
+                geometry = shape.geometry
+                shape_name = type(geometry).__name__.lower()
+                for attribute in ("radius", "length", "size"):
+                    check(getattr(geometry, attribute, None), f"{kind} {shape_name} {attribute}", "link", link.name)
 
 
 def _rigid_body(model: Any, base: str) -> tuple[dict[str, np.ndarray], dict[str, list[str]]]:
@@ -263,6 +441,7 @@ def robot_yaml(robot: UrdfRobot, source: str) -> str:
              f"# base link: {_c(robot.base)}; wheels: the continuous joints hanging from it (through fixed joints),",
              "# in the URDF's joint order. Lengths in metres, angles in degrees.",
              *[f"# note: {_c(n)}" for n in robot.notes],
+             *[f"# warning: {_c(n)}" for n in robot.warnings],
              f"name: {robot.name}",
              f"description: {json.dumps('imported from ' + source, ensure_ascii=False)}"]
     if robot.body is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from typing import Annotated, Optional
 
 import typer
@@ -12,7 +13,7 @@ from ..model.textfile import read_text
 from ..output.outputset import OutputSet
 from ..output.table import write_text
 from . import app
-from .common import wrote
+from .common import printable, warn, wrote
 
 EXPORT_TARGETS = ("ros2",)
 
@@ -23,8 +24,9 @@ def export_command(
                                          show_default=False)],
     to: Annotated[str, typer.Option("--to", metavar="ros2", help="Target: ros2 (the ros2_controllers controller "
                                     "that matches the layout).", show_default=False)],
-    out: Annotated[Optional[str], typer.Option("--out", "-o", metavar="FILE.yaml",
-                                               help="Write here instead of to stdout.", show_default=False)] = None,
+    out: Annotated[Optional[str], typer.Option("--out", "-o", metavar="FILE.yaml", help="Write here instead of to "
+                                               "stdout; a folder (DIR/) gets DIR/<robot name>_ros2.yaml.",
+                                               show_default=False)] = None,
 ) -> None:
     """Write the parameter file of the ros2_controllers controller that drives this robot.
 
@@ -37,8 +39,6 @@ def export_command(
     """
     if to not in EXPORT_TARGETS:
         raise OptionError(f"unknown target {to!r}", source="--to", hint="choose one of " + ", ".join(EXPORT_TARGETS))
-    # checked before any work: an --out that is the robot file itself is refused
-    outs = None if out is None else OutputSet({"YAML": out}, {"robot file": robot})
     from ..bridges.ros2 import export_ros2, to_yaml
 
     rob = load_robot(robot)
@@ -46,10 +46,12 @@ def export_command(
         text = to_yaml(export_ros2(rob), robot)
     except WheelsimError as exc:
         raise exc.where(robot) from None
-    if outs is None:
+    if out is None:
         typer.echo(text, nl=False)
         return
-    _commit(outs, "YAML", text)
+    # the set (which creates --out's folders) only once there is something to write: a refused
+    # export leaves no empty folder behind; an --out that is the robot file itself is refused
+    _commit(OutputSet({"YAML": _target(out, f"{rob.name}_ros2.yaml")}, {"robot file": robot}), "YAML", text)
 
 
 @app.command("import")
@@ -65,8 +67,9 @@ def import_command(
                                                show_default=False)] = None,
     wheels: Annotated[Optional[str], typer.Option("--wheels", metavar="NAME,NAME...", help="The wheels (joint names) "
                                                   "that --type applies to [default: all].", show_default=False)] = None,
-    out: Annotated[Optional[str], typer.Option("--out", "-o", metavar="ROBOT.yaml",
-                                               help="Write here instead of to stdout.", show_default=False)] = None,
+    out: Annotated[Optional[str], typer.Option("--out", "-o", metavar="ROBOT.yaml", help="Write here instead of "
+                                               "to stdout; a folder (DIR/) gets DIR/<the URDF's robot name>.yaml.",
+                                               show_default=False)] = None,
 ) -> None:
     """Write a robot file from a URDF: its continuous wheel joints, positions, axes and radii.
 
@@ -89,6 +92,11 @@ def import_command(
     if kind == "roller" and phi is None:
         raise OptionError("--type roller needs the roller angle", source="--type", hint="add --phi 45 (degrees)")
     names = [n.strip() for n in wheels.split(",")] if wheels else None
+    for i, name in enumerate(names or []):
+        if not name:
+            raise OptionError(f"name {i + 1} is empty", source="--wheels", hint="give wheel names separated by commas")
+        if (names or []).index(name) < i:
+            raise OptionError(f"{name!r} is named twice", source="--wheels", hint="name each wheel once")
     roller: dict[str, float] | None = None
     roller_all: float | None = None
     if kind == "roller" and phi is not None:
@@ -106,7 +114,6 @@ def import_command(
     elif names is not None:
         raise OptionError("--wheels names the wheels --type roller applies to", source="--wheels",
                           hint="add --type roller --phi DEG")
-    outs = None if out is None else OutputSet({"YAML": out}, {"URDF": urdf})
     text = read_text(urdf, OptionError, "URDF", MAX_URDF_BYTES)
     result = read_urdf(text, urdf, base, roller, roller_all)
     document = robot_yaml(result, urdf)
@@ -115,10 +122,20 @@ def import_command(
     except RobotFileError as exc:
         raise UrdfError(f"the robot file made from it would not load: {exc.field + ': ' if exc.field else ''}"
                         f"{exc.message}", source=urdf, hint=exc.hint) from None
-    if outs is None:
+    if out is None:
         typer.echo(document, nl=False)
-        return
-    _commit(outs, "YAML", document)
+    else:  # the set (which creates --out's folders) only now: a refused import leaves no empty folder
+        _commit(OutputSet({"YAML": _target(out, f"{result.name}.yaml")}, {"URDF": urdf}), "YAML", document)
+    for text in result.warnings:  # also in the file, as comments; said here so that none is missed
+        warn(printable(f"{urdf}: {text}"))
+
+
+def _target(out: str, name: str) -> str:
+    """``--out`` as ``run --out`` takes a folder: a path ending in ``/`` (or naming an existing
+    folder) is the folder the file goes into, as ``name``; anything else is the file itself."""
+    if out.endswith(("/", os.sep)) or os.path.isdir(out):
+        return os.path.join(out, name)
+    return out
 
 
 def _commit(outs: OutputSet, key: str, text: str) -> None:
