@@ -8,6 +8,7 @@ youBot-sized mecanum base).
 from __future__ import annotations
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -250,6 +251,7 @@ def test_names_with_line_breaks_stay_inside_their_comments(tmp_path: Path, capsy
 
 
 BURGER = (URDF / "turtlebot3_burger.urdf").read_text()
+_COMMENT = re.compile(r"<!--.*?-->", re.S)
 LEFT_PARENT = '<parent link="base_link"/>\n    <child link="wheel_left_link"/>'
 LEFT_AXIS = '<axis xyz="0 0 1"/>'  # the first axis in the file is wheel_left_joint's
 
@@ -302,7 +304,9 @@ def _warnings(err: str) -> list[str]:
 def test_a_tilted_wheel_is_warned_about_and_counted(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """The left axis tilted 45 degrees: not a wheel, said on stderr (one line) and in the file, and that
     1 of the 2 continuous joints became a wheel. The right wheel keeps the URDF's numbers."""
-    path = _write(tmp_path, "tilt.urdf", BURGER.replace(LEFT_AXIS, '<axis xyz="0 0.7 0.7"/>', 1))
+    path = URDF / "turtlebot3_burger_tilted.urdf"  # the README's example
+    fixture = path.read_text()
+    assert _COMMENT.sub("", fixture) == _COMMENT.sub("", BURGER.replace(LEFT_AXIS, '<axis xyz="0 0.7 0.7"/>', 1))
     out = tmp_path / "tilt.yaml"
     code, stdout, err = run_main(["import", str(path), "--out", str(out)], capsys)
     assert code == 0 and stdout == f"wrote: {out}\n", err

@@ -76,7 +76,8 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
 
     ``roller`` maps wheel (joint) names to roller angles phi (degrees) for wheels imported
     as ``roller``; ``roller_all`` gives every wheel that angle. Others are ``fixed``.
-    Raises :class:`UrdfError` naming the file, and the joint or link where it knows it: for
+    Raises :class:`UrdfError` naming the file, and the joint or link (or the parameter ``base`` or
+    ``roller``) where it knows it: for
     xacro input, an invalid tree (a link with two parents, a loop, two joints or links of one
     name), a number that is not finite, and a wheel hung from another wheel's link.
     Continuous joints that do not become wheels, and wheels that ``<mimic>`` another joint,
@@ -103,7 +104,7 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
     if base is None:
         base = "base_link" if "base_link" in links else model.get_root()
     if base not in links:
-        raise UrdfError(f"no link named {base!r}", source=source, field="--base",
+        raise UrdfError(f"no link named {base!r}", source=source, field="base",
                         hint="links: " + ", ".join(sorted(links)[:12]))
     try:
         # finite inputs can still overflow when composed (1e308 + 1e308): refused, never a RuntimeWarning
@@ -147,7 +148,7 @@ def _robot(model: Any, links: dict[str, Any], parent_of: dict[str, Any], base: s
             warnings.append(_unreached(joint, frames, parent_of, by_joint, base, source, lines))
     if not wheels:
         raise UrdfError(f"no continuous wheel joint hangs from {base!r} (or a link fixed to it)", source=source,
-                        field="--base", hint="name the link the wheels are on with --base")
+                        field="base", hint="give the link the wheels are on as the base")
     if len(wheels) < len(continuous):
         warnings.append(f"{len(wheels)} of the URDF's {len(continuous)} continuous joints became wheels "
                         "(the others: see the warnings above)")
@@ -161,7 +162,7 @@ def _robot(model: Any, links: dict[str, Any], parent_of: dict[str, Any], base: s
     if roller:
         unknown = sorted(set(roller) - {w.name for w in wheels} - {w.joint for w in wheels})
         if unknown:
-            raise UrdfError(f"no wheel named {unknown[0]!r}", source=source, field="--wheels",
+            raise UrdfError(f"no wheel named {unknown[0]!r}", source=source, field="roller",
                             hint="wheels: " + ", ".join(w.name for w in wheels))
     name = NAME_CHARS.sub("_", model.name or "robot")[:64] or "robot"
     body, body_note = _body(links[base], frames[base], base)
@@ -191,8 +192,7 @@ def _unreached(joint: Any, frames: dict[str, np.ndarray], parent_of: dict[str, A
             gate = above
         link = above.parent
     if link not in frames:
-        return (f"joint {joint.name!r} (continuous) does not hang from {base!r} or a link fixed to it "
-                "(--base names the body): not imported")
+        return f"joint {joint.name!r} (continuous) does not hang from {base!r} or a link fixed to it: not imported"
     assert gate is not None  # a chain of fixed joints only would have put joint.parent on the body
     if gate.name in wheels:
         raise UrdfError(f"the wheel joint hangs from link {joint.parent!r}, which turns with wheel joint "

@@ -115,7 +115,11 @@ def import_command(
         raise OptionError("--wheels names the wheels --type roller applies to", source="--wheels",
                           hint="add --type roller --phi DEG")
     text = read_text(urdf, OptionError, "URDF", MAX_URDF_BYTES)
-    result = read_urdf(text, urdf, base, roller, roller_all)
+    try:
+        result = read_urdf(text, urdf, base, roller, roller_all)
+    except UrdfError as exc:  # the library names its parameters; here they are flags
+        exc.field = {"base": "--base", "roller": "--wheels"}.get(exc.field or "", exc.field)
+        raise
     document = robot_yaml(result, urdf)
     try:  # what is written must be a valid robot file; if not, the fault is the URDF's, not the unwritten file's
         parse_robot(document, "<imported robot>")
