@@ -1,4 +1,6 @@
-# A 0.6 m square without turning, for robots/mecanum.yaml (or any holonomic robot):
+# A 0.6 m square without turning, for robots/mecanum.yaml: the twist segments suit any holonomic
+# robot, but the last one gives wheel speeds in mecanum.yaml's wheel order and roller signs
+# (on robots/mecanum_x.yaml it turns the robot 14 degrees instead of strafing):
 #   wheelsim run robots/mecanum.yaml --schedule schedules/mecanum_square.yaml
 # Segments run one after another; each holds its twist (u, v m/s; r rad/s, body frame)
 # or wheel speeds (rad/s, robot-file order) for `duration` seconds (a whole number of --dt).

@@ -117,3 +117,13 @@ def test_help_has_the_example_and_degrees():
     assert result.returncode == 0
     assert "wheelsim run robots/mecanum.yaml --omega 1.5,-1.5,1.5,-1.5" in result.stdout
     assert "DEGREES" in result.stdout
+
+
+def test_wheels_that_slip_equally_are_named_in_file_order(tmp_path) -> None:
+    """omni4 with its fourth motor dead: omega = (-5, -5, 5, 0) projects on the fight direction
+    (1, -1, 1, -1)/2 as 2.5, so every wheel slips by 1.25 rad/s (signs +, -, +, -). Which |slip| is
+    largest is then the last bits of four sums; the warning names the first wheel in the file."""
+    run = wheelsim("run", "robots/omni4.yaml", "--omega", "-5,-5,5,0", "--duration", "5", "--no-png", "--no-gif",
+                   "--out", str(tmp_path))
+    assert run.returncode == 0, run.stderr
+    assert "max slip 1.25 rad/s at wheel 'front_left'" in run.stderr, run.stderr

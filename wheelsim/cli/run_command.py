@@ -374,6 +374,12 @@ def summary_text(traj: Trajectory, files: dict[str, str | None]) -> str:
     return "\n".join(lines)
 
 
+def _first_largest(values: np.ndarray) -> int:
+    """The first index whose value equals the largest to round-off (1e-9 relative): wheels that
+    slip equally are named in file order, not by the last bits of their sums."""
+    return int(np.flatnonzero(values >= values.max() * (1 - 1e-9))[0])
+
+
 def run_warnings(kin: Kinematics, traj: Trajectory) -> list[str]:
     """What the user should know about this run: the layout's faults, fighting wheels, skids."""
     out = report.warnings(kin, analyze(kin), lateral_by_design=True)
@@ -381,12 +387,12 @@ def run_warnings(kin: Kinematics, traj: Trajectory) -> list[str]:
     if traj.slip is not None and traj.slip.size:
         worst = _largest(traj.slip)
         if worst.max() > SLIP_WARN:
-            i = int(np.argmax(worst))
+            i = _first_largest(worst)
             out.append(f"wheels fight: the speeds cannot all roll without slipping; max slip "
                        f"{worst[i]:.3g} rad/s at wheel {traj.wheels[i]!r} (the twist is their least-squares compromise)")
     if traj.side_slip is not None and traj.side_slip.size:
         worst = _largest(traj.side_slip)
         if worst.max() > SLIP_WARN:
-            i = int(np.argmax(worst))
+            i = _first_largest(worst)
             out.append(f"wheels skid sideways: max side slip {worst[i]:.3g} rad/s at wheel {traj.side_wheels[i]!r}")
     return out
