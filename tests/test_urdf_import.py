@@ -442,3 +442,22 @@ def test_out_as_a_folder_is_named_after_the_robot(tmp_path: Path, capsys: pytest
         assert stdout.startswith(f"wrote: {os.path.join(given, 'husky.yaml')}")
         assert os.listdir(folder) == ["husky.yaml"]
     assert len(wheelsim.load_robot(folder / "husky.yaml").wheels) == 4
+
+
+def test_the_api_raises_urdf_errors_in_its_own_words() -> None:
+    """read_urdf names its parameters (base, roller), not the command line's flags, and the joint at fault."""
+    from wheelsim.errors import UrdfError
+
+    with pytest.raises(UrdfError) as err:
+        read_urdf(BURGER, "b.urdf", base="chassis")
+    assert err.value.field == "base" and "--" not in str(err.value)
+    with pytest.raises(UrdfError) as err:
+        read_urdf(BURGER, "b.urdf", roller={"nope": 45.0})
+    assert err.value.field == "roller" and err.value.message == "no wheel named 'nope'"
+    chain = BURGER.replace(LEFT_PARENT, LEFT_PARENT.replace("base_link", "wheel_right_link"))
+    with pytest.raises(UrdfError) as err:
+        read_urdf(chain, "chain.urdf")
+    assert (err.value.source, err.value.field, err.value.line) == ("chain.urdf", "joint 'wheel_left_joint'",
+                                                                  _line_of(chain, '<joint name="wheel_left_joint"'))
+    tilted = read_urdf(BURGER.replace(LEFT_AXIS, '<axis xyz="0 0.7 0.7"/>', 1), "t.urdf")
+    assert [w.joint for w in tilted.wheels] == ["wheel_right_joint"] and len(tilted.warnings) == 2

@@ -10,6 +10,12 @@ wheelsim's convention: a positive wheel speed drives the wheel's x_c axis forwar
 spinning at omega about its joint axis k rolls its centre at omega a (k x z), so its drive
 direction is k x z and theta = atan2(-k_x, k_y) in the base frame; a standard left wheel
 (k = +y) drives forward, theta = 0. Every number's origin is written beside it as a comment.
+
+No wheel is lost silently: a continuous joint that does not become a wheel (a tilted axis,
+a joint below a steering or swivel joint) and a wheel that ``<mimic>``s another joint are
+warnings of the result (the command line prints them; the file has them as comments). What
+cannot be read truthfully is refused: xacro, a tree that is not one, a NaN or infinite
+number, and a wheel hung from another wheel's link (its centre turns with that wheel).
 """
 
 from __future__ import annotations

@@ -130,8 +130,8 @@ def import_command(
         typer.echo(document, nl=False)
     else:  # the set (which creates --out's folders) only now: a refused import leaves no empty folder
         _commit(OutputSet({"YAML": _target(out, f"{result.name}.yaml")}, {"URDF": urdf}), "YAML", document)
-    for text in result.warnings:  # also in the file, as comments; said here so that none is missed
-        warn(printable(f"{urdf}: {text}"))
+    for line in result.warnings:  # also in the file, as comments; said here so that none is missed
+        warn(printable(f"{urdf}: {line}"))
 
 
 def _target(out: str, name: str) -> str:
