@@ -14,11 +14,17 @@ import numpy as np
 import pytest
 
 from tests.cli_helpers import ROOT, assert_clean_refusal, wheelsim
+from wheelsim import simulate
 from wheelsim.errors import KinematicsError, OptionError, PathFileError
-from wheelsim.follow.loop import _step, follow
+from wheelsim.follow.loop import _step, _Wheels, follow
 from wheelsim.follow.path import load_path, make_path
+from wheelsim.kinematics.drive import Drive
+from wheelsim.kinematics.jacobian import Kinematics
+from wheelsim.kinematics.limits import Limits
+from wheelsim.kinematics.steering import steering_angles
 from wheelsim.model.robotfile import parse_robot
 from wheelsim.output.csvfile import read_csv
+from wheelsim.simulation.integrate import arc
 
 DIFF = parse_robot("""\
 name: diff
@@ -137,14 +143,191 @@ def test_car_refuses_a_corner_tighter_than_its_minimum_radius(tmp_path: FsPath) 
     assert np.max(np.abs((steer + 90) % 180 - 90)) <= 30 + 1e-9
 
 
-def test_trajectory_is_run_s_integrator_of_the_applied_twists() -> None:
-    res = follow(DIFF, make_path(circle(1.0)), speed=0.5)
+def hand_arc(pose: np.ndarray, twist: np.ndarray, dt: float) -> np.ndarray:
+    """The pose a held body twist reaches in dt, in the textbook (sin th / th, (1 - cos th) / th)
+    form (Lynch & Park, Modern Robotics, eq. 13.35), not the mid-step chord form the code uses."""
+    x, y, psi = pose
+    u, v, r = twist
+    th = r * dt
+    if abs(th) < 1e-12:
+        dxb, dyb = u * dt, v * dt
+    else:
+        dxb = (u * math.sin(th) + v * (math.cos(th) - 1)) / r
+        dyb = (u * (1 - math.cos(th)) + v * math.sin(th)) / r
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([x + c * dxb - s * dyb, y + s * dxb + c * dyb, psi + th])
+
+
+def test_written_poses_are_exact_arcs_of_the_applied_twists_and_the_poses_the_loop_saw() -> None:
+    R = 1.0
+    res = follow(DIFF, make_path(circle(R)), speed=0.5)
     traj = res.trajectory
-    x, y, psi = traj.pose[0]
     dt = float(traj.t[1] - traj.t[0])
-    for k in range(traj.steps):
-        x, y, psi = _step(x, y, psi, *traj.twist[k], dt)
-    assert np.allclose([x, y, psi], traj.pose[-1], atol=1e-9)
+    arcs = np.array([hand_arc(traj.pose[k], traj.twist[k], dt) for k in range(traj.steps)])
+    np.testing.assert_allclose(traj.pose[1:], arcs, rtol=0, atol=1e-12)
+    # the controller measured its cross-track error from the poses its own step reached: from the
+    # written poses it is the distance to the path's polyline, left positive (computed here)
+    xy = make_path(circle(R)).xy
+    a, d = xy[:-1], np.diff(xy, axis=0)
+    rel = traj.pose[:, None, :2] - a[None]
+    f = np.clip(np.einsum("kij,ij->ki", rel, d) / np.einsum("ij,ij->i", d, d), 0.0, 1.0)
+    gap = rel - f[..., None] * d[None]
+    dist = np.hypot(gap[..., 0], gap[..., 1])
+    j = np.argmin(dist, axis=1)
+    k = np.arange(len(j))
+    side = np.sign(d[j, 0] * gap[k, j, 1] - d[j, 1] * gap[k, j, 0])
+    np.testing.assert_allclose(res.cross_track, side * dist[k, j], rtol=0, atol=1e-9)
+    assert np.max(np.abs(res.cross_track)) > 1e-3  # not trivially zero
+
+
+def test_the_loop_step_is_integrate_s_arc_to_the_bit() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        pose = rng.normal(size=3) * (3.0, 3.0, 10.0)
+        twist = rng.normal(size=3) * (1.0, 1.0, float(rng.choice([0.0, 1e-9, 1e-3, 1.0, 30.0])))
+        dt = float(rng.choice([0.01, 0.02, 0.1]))
+        assert _step(*pose, *twist, dt) == tuple(arc(twist, np.array([dt]), pose)[0])
+
+
+SWERVE_60 = parse_robot("""\
+name: swerve60
+wheels:
+""" + "".join(f"  - {{name: m{i}, type: steered, a: 0.05, dx: {dx}, dy: {dy}, theta: 60, max_steer: 45}}\n"
+              for i, (dx, dy) in enumerate(((0.25, 0.25), (0.25, -0.25), (-0.25, 0.25), (-0.25, -0.25)))), "<swerve60>")
+"""Swerve modules at rest at 60 degrees, steering +-45 about it: at such a rest angle rounding
+``steer - delta + delta`` moves about a fifth of the angles within the limit by one ulp."""
+
+
+def test_steering_within_max_steer_is_not_touched_and_the_twist_is_the_one_asked() -> None:
+    """Steering inside max_steer is not clipped: the angle comes out as the flip rule gave it, bit
+    for bit, and the step is exact: its twist is the controller's own (no least squares)."""
+    rng = np.random.default_rng(3)
+    heading = np.radians(rng.uniform(40.0, 80.0, 3000))
+    speed = rng.uniform(0.1, 0.8, 3000)
+    zetas = np.stack([speed * np.cos(heading), speed * np.sin(heading), rng.uniform(-0.2, 0.2, 3000)], axis=1)
+    w = SWERVE_60.arrays()
+    # module i's contact velocity (u - r dy, v + r dx) points within 45 degrees of 60: not clipped
+    angles = np.arctan2(zetas[:, 1:2] + zetas[:, 2:3] * w.dx, zetas[:, 0:1] - zetas[:, 2:3] * w.dy)
+    zetas = zetas[np.all(np.abs(angles - math.radians(60)) < math.radians(40), axis=1)]
+    assert len(zetas) > 1500
+    wheels = _Wheels(SWERVE_60, Kinematics.of(SWERVE_60), Limits.of(SWERVE_60), 0.01)
+    command, omega = np.empty(4), np.empty(4)
+    for zeta in zetas:
+        before = wheels.steer.copy()
+        applied, scaled = wheels.step(zeta, command, omega)
+        assert not scaled
+        assert np.array_equal(wheels.steer, steering_angles(w, zeta, before))
+        assert np.array_equal(applied, zeta)
+    # end to end, along an arc whose direction turns from 20 to 100 degrees (the heading held at
+    # 0, so the modules sweep 20..100 degrees, inside 60 +- 45): every steering angle recorded is
+    # the flip rule of the twist recorded, bit for bit, and atan2(v + r dx, u - r dy) to round-off
+    tau = np.radians(np.linspace(20.0, 100.0, 200))
+    bend = make_path(1.5 * np.stack([np.sin(tau) - np.sin(tau[0]), np.cos(tau[0]) - np.cos(tau)], axis=1))
+    tr = follow(SWERVE_60, bend, speed=0.4, initial=(0.0, 0.0, 0.0)).trajectory
+    flip = np.array([steering_angles(w, tr.twist[k], tr.steer[k - 1] if k else np.full(4, math.pi / 3))
+                     for k in range(tr.steps)])
+    assert np.array_equal(tr.steer[:-1], flip)
+    z = tr.twist[:-1]
+    hand = np.arctan2(z[:, 1:2] + z[:, 2:3] * w.dx, z[:, 0:1] - z[:, 2:3] * w.dy)
+    np.testing.assert_allclose(tr.steer[:-1], hand, rtol=0, atol=1e-12)
+    assert np.degrees(np.ptp(tr.steer)) > 60  # it steered through most of the range
+
+
+def test_where_the_wheels_lag_the_twist_is_the_simulator_s_forward_kinematics() -> None:
+    """From rest, max_accel holds a swerve's first step to a fraction f = max_accel dt / max|omega|
+    of the wheel speeds asked; the modules are already turned along the twist, so the wheels make
+    f zeta (hand-derived), and the twist applied is Drive.twist_of of them (run's forward map)."""
+    text = (ROOT / "robots" / "swerve.yaml").read_text()  # max_accel 200 rad/s^2; steering not rate-limited here
+    swerve = parse_robot(text.replace(", max_steer_rate: 1780", ""), "<swerve>")
+    assert "max_steer_rate" not in swerve.model_dump_json() or not np.isfinite(Limits.of(swerve).max_steer_rate).any()
+    dt = 0.01
+    drive = Drive(swerve)
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        zeta = rng.uniform(-1.0, 1.0, 3) * (0.8, 0.8, 2.0)
+        wheels = _Wheels(swerve, Kinematics.of(swerve), Limits.of(swerve), dt)
+        command, omega = np.empty(4), np.empty(4)
+        applied, _ = wheels.step(zeta, command, omega)
+        f = 200 * dt / np.max(np.abs(command))
+        assert f < 1
+        np.testing.assert_allclose(applied, f * zeta, rtol=1e-12, atol=1e-15)
+        assert np.array_equal(applied, drive.twist_of(omega[None], wheels.steer[None])[0])
+
+
+CASTOR_TEXT = """\
+name: dc
+wheels:
+  - {name: left,   type: fixed,  a: 0.1,  dx: 0.0,  dy: 0.2, max_speed: 20.9, max_accel: 40}
+  - {name: right,  type: fixed,  a: 0.1,  dx: 0.0,  dy: -0.2, max_speed: 20.9, max_accel: 40}
+  - {name: castor, type: castor, a: 0.03, dx: -0.3, dy: 0.0, d: 0.04, theta: 90}
+"""
+
+
+def test_follow_writes_the_castor_swivel_as_run_does() -> None:
+    """A castor trailing d behind its axis obeys sigma' = (v_p . e_perp(sigma)) / d - r with
+    v_p = (u - r dy, v + r dx) its axis's velocity (docs/design.md; README, Castors).
+    Straight (r = v = 0): sigma' = -u sin(sigma) / d, so tan(sigma / 2) = tan(sigma_0 / 2) exp(-s / d)
+    with s the distance driven, whatever u(t) was. On a steady turn it settles where sigma' = 0:
+    |v_p| sin(beta - sigma) = r d, sigma = beta - asin(r d / |v_p|), beta = atan2(v + r dx, u - r dy);
+    only a castor with d = 0 points along its axis's velocity, sigma = beta."""
+    dc = parse_robot(CASTOR_TEXT, "<dc>")
+    straight = follow(dc, make_path([[0, 0], [1, 0]]), speed=0.5, lookahead=0.3).trajectory
+    assert straight.castor_wheels == ("castor",) and "swivel_castor" in straight.columns()
+    assert np.all(straight.twist[:, 1:] == 0)  # the premise: a straight run, no turn
+    s = straight.pose[:, 0]
+    sigma = 2 * np.arctan(math.tan(math.radians(90) / 2) * np.exp(-s / 0.04))
+    np.testing.assert_allclose(straight.swivel[:, 0], sigma, rtol=0, atol=1e-9)
+    assert straight.swivel[0, 0] == pytest.approx(math.pi / 2) and abs(straight.swivel[-1, 0]) < 1e-6
+    # a turn: settled on a circle of 1.5 m, at the steady angle of the twist of the moment
+    turn = follow(dc, make_path(circle(1.5, laps=1.0)), speed=0.5).trajectory
+    late = turn.t > 5.0
+    u, v, r = (turn.twist[late, j] for j in range(3))
+    vpx, vpy = u - r * 0.0, v + r * (-0.3)
+    steady = np.arctan2(vpy, vpx) - np.arcsin(r * 0.04 / np.hypot(vpx, vpy))
+    swivel = (turn.swivel[late, 0] + math.pi) % (2 * math.pi) - math.pi
+    assert np.max(np.abs(swivel - steady)) < 2e-3
+    assert np.min(np.abs(np.arcsin(r * 0.04 / np.hypot(vpx, vpy)))) > 0.01  # d's share is resolved
+    # with d = 0 the castor points along v_p at once: sigma_k+1 = beta of step k's twist
+    zero = follow(parse_robot(CASTOR_TEXT.replace("d: 0.04", "d: 0"), "<dc0>"), make_path(circle(1.5)),
+                  speed=0.5).trajectory
+    u, v, r = (zero.twist[:-1, j] for j in range(3))
+    beta = np.arctan2(v + r * (-0.3), u - r * 0.0)
+    gap = (zero.swivel[1:, 0] - beta + math.pi) % (2 * math.pi) - math.pi
+    np.testing.assert_allclose(gap, 0.0, atol=1e-12)
+
+
+def test_follow_s_trajectory_is_run_s_of_the_wheel_speeds_and_steering_it_applied() -> None:
+    """The same columns as run for the same robot, and the same numbers as simulate() of the
+    wheel speeds and steering angles follow applied (a second path: run's plan and integrator),
+    on the limit-free twin of each robot (follow already applied the limits)."""
+    import re
+
+    for name, path, kw in (("swerve", "figure8.csv", {}), ("car", "square.yaml", {"lookahead": 0.9}),
+                           ("differential_castor", "slalom.csv", {})):
+        text = (ROOT / "robots" / f"{name}.yaml").read_text()
+        robot = parse_robot(text, name)
+        free = parse_robot(re.sub(r",\s*max_\w+:\s*[-\d.e]+", "", text), name)
+        assert not Limits.of(free).any
+        tr = follow(robot, load_path(ROOT / "paths" / path), speed=0.5, **kw).trajectory
+        ref = simulate(free, omega=tr.omega[:-1], steer=None if tr.steer is None else tr.steer[:-1],
+                       dt=float(tr.t[1] - tr.t[0]), initial=tr.pose[0])
+        assert [c for c in tr.columns() if not c.startswith("cmd_")] == ref.columns(), name
+        for field in ("twist", "pose", "slip", "side_slip", "steer", "swivel"):
+            a, b = getattr(tr, field), getattr(ref, field)
+            assert (a is None) == (b is None), (name, field)
+            if a is not None:
+                np.testing.assert_allclose(a, b, rtol=0, atol=1e-9, err_msg=f"{name} {field}")
+
+
+def test_follow_names_wheel_kinds_by_the_enum_not_by_strings() -> None:
+    """Wheel kinds are WheelKind members and WheelArrays masks; a string compared with a kind
+    (``== "steered"``) would silently never match after a rename."""
+    import re
+
+    for file in sorted((ROOT / "wheelsim" / "follow").glob("*.py")):
+        text = file.read_text()
+        found = re.findall(r"""[=!]=\s*["'](?:roller|fixed|steered|castor)["']|["'](?:roller|fixed|steered|castor)["']\s*[=!]=""", text)
+        assert not found, (file.name, found)
 
 
 def test_commands_the_limits_changed_are_kept_as_run_keeps_them() -> None:

@@ -4,9 +4,11 @@ limits, and one exact SE(2) step (docs/design.md, Integration).
 Pure numpy and math; no I/O. Frames: poses (x, y, psi) in the ground frame I (m, m, rad),
 twists (u, v, r) in the body frame B. The loop is per step by nature (the next twist depends
 on the pose the last one reached), so each step is kept to a few scalar operations and
-small array products; the trajectory written is then ``integrate`` of the applied twists,
-the very integrator ``run`` uses (the loop's own scalar step is its closed form, and a test
-checks the two agree to round-off).
+small array products, each the simulator's own formula: the flip rule, the steering clip and
+slew, the forward map W, and the SE(2) step (``integrate.arc``'s operations, to the bit).
+The Trajectory is then assembled by the simulator from the applied wheel speeds, twists and
+steering (``simulator._run``: ``integrate``'s poses, slip, steering and castor swivel
+angles), so ``follow`` writes the columns ``run`` writes for the same robot.
 
 Controllers:
 
@@ -40,12 +42,15 @@ import numpy as np
 
 from ..errors import KinematicsError, OptionError
 from ..kinematics.drive import Drive
-from ..kinematics.jacobian import Kinematics, contact_rows
-from ..kinematics.limits import Limits, curvature_limits, twist_set
-from ..kinematics.steering import STILL
+from ..kinematics.jacobian import Kinematics
+from ..kinematics.limits import Limits, curvature_limits, slew_step, twist_set
+from ..kinematics.steering import steering_angles
 from ..model.robot import Robot
-from ..simulation.integrate import integrate
-from ..simulation.timegrid import grid_times, step_count
+from ..simulation.limiting import _clip_steer
+from ..simulation.plan import Plan, extend
+from ..simulation.se2 import sinc
+from ..simulation.simulator import _run
+from ..simulation.timegrid import step_count
 from ..simulation.trajectory import Trajectory
 from .path import Path
 
@@ -124,6 +129,24 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
         KinematicsError: the robot cannot follow this path (a turn tighter than its minimum
             radius, a controller it cannot use). OptionError: bad values.
     """
+    L, n_max = _options(robot, path, controller, speed, lookahead, tolerance, duration, dt)
+    kin = Kinematics.of(robot)
+    kin.require_driven()
+    ctl = _controller(robot, kin, path, controller, L)
+    eta = _initial(path, initial)
+    wheels = _Wheels(robot, kin, Limits.of(robot), dt)
+    run = _drive(path, ctl, wheels, eta, n_max, speed, L, tolerance, dt)
+    if run.steps == 0:
+        raise KinematicsError(f"the robot starts at the goal of {path.source} (within {tolerance:g} m): nothing to follow",
+                              source="path")
+    traj = _trajectory(robot, kin, wheels.drive, eta, run, dt)
+    return FollowResult(traj, run.refs, run.cross, run.reached, float(traj.t[-1]), ctl.kind, L, float(speed),
+                        run.desaturated, ctl.min_radius if ctl.min_radius > 0 else math.inf)
+
+
+def _options(robot: Robot, path: Path, controller: str, speed: float, lookahead: float | None, tolerance: float,
+             duration: float | None, dt: float) -> tuple[float, int]:
+    """The options checked: the lookahead (m) and the most control steps the run may take."""
     for name, value in (("speed", speed), ("tolerance", tolerance), ("dt", dt)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
             raise OptionError(f"must be a positive number, got {value!r}", source=name)
@@ -141,10 +164,27 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
     if n_max > MAX_FOLLOW_STEPS:
         raise OptionError(f"{n_max:,} control steps; at most {MAX_FOLLOW_STEPS:,}", source="duration",
                           hint="a larger dt or a shorter duration")
+    return L, n_max
 
-    kin = Kinematics.of(robot)
-    kin.require_driven()
-    lim = Limits.of(robot)
+
+@dataclass(frozen=True)
+class _Controller:
+    """The controller chosen for a robot: its kind, the twists it may ask for, the curvature bounds.
+
+    basis (3, k): the robot's twist set; ur (2, k) its u and r rows; k_lo, k_hi: curvature
+    bounds, 1/m (+-inf when unlimited); min_radius: m (0 when unlimited).
+    """
+
+    kind: str
+    basis: np.ndarray
+    ur: np.ndarray
+    k_lo: float
+    k_hi: float
+    min_radius: float
+
+
+def _controller(robot: Robot, kin: Kinematics, path: Path, controller: str, L: float) -> _Controller:
+    """The controller for this robot, refusing one it cannot use and a path tighter than it can turn."""
     ts = twist_set(robot, kin)
     basis = ts.basis
     kind = ("pose" if ts.dimension == 3 else "pure-pursuit") if controller == "auto" else controller
@@ -170,35 +210,44 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
                 f"{min_radius:.3g} m (set by max_steer)", source="path",
                 hint=f"a smoother path, or a longer --lookahead (a right-angle corner needs at least "
                      f"{math.sqrt(2) * min_radius:.3g} m)")
+    return _Controller(kind, basis, ur, k_lo, k_hi, min_radius)
 
-    eta = _initial(path, initial)
-    steered = drive = modules = None
-    if any(w.type == "steered" for w in robot.wheels):
-        drive = Drive(robot)
-        modules = _Modules(robot, kin)
-        steered = modules.rest.copy()
-    steer_slewed = bool(np.isfinite(lim.max_steer_rate).any())
-    k_ct = 2.0 * speed / L
-    n = len(kin.wheels)
-    M, W = kin.M, kin.W
-    max_speed = lim.max_speed
-    accel = lim.max_accel * dt
-    steer_rate = lim.max_steer_rate * dt
-    speed_limited, accel_limited = lim.speed_limited, lim.accel_limited
+
+@dataclass
+class _Run:
+    """What the loop did: per step the applied twist (steps, 3), the wheel speeds (steps, n) and
+    those the controller asked for before the limits, the steering angles (steps, m) or None;
+    per state (steps + 1 rows) the reference and the cross-track error."""
+
+    twists: np.ndarray
+    omegas: np.ndarray
+    commands: np.ndarray
+    steers: np.ndarray | None
+    refs: np.ndarray
+    cross: np.ndarray
+    steps: int
+    reached: bool
+    desaturated: int
+
+
+def _drive(path: Path, ctl: _Controller, wheels: _Wheels, eta: np.ndarray, n_max: int, speed: float, L: float,
+           tolerance: float, dt: float) -> _Run:
+    """The closed loop, one control step at a time (the next twist depends on the pose the last reached)."""
+    n = len(wheels.kin.wheels)
     twists = np.empty((n_max, 3))
     omegas = np.empty((n_max, n))
     commands = np.empty((n_max, n))  # the wheel speeds the controller's twist asked for, before the limits
-    steers = None if drive is None else np.empty((n_max, len(drive.steered)))
+    steers = None if wheels.drive is None else np.empty((n_max, len(wheels.drive.steered)))
     refs = np.full((n_max + 1, 3), np.nan)
     cross = np.empty(n_max + 1)
-    omega_prev = np.zeros(n)
+    k_ct = 2.0 * speed / L
     goal = path.xy[-1]
     x, y, psi = (float(c) for c in eta)
     psi_hold = psi
     prog = 0.0
     desaturated = 0
     reached = False
-    lstsq_ur = np.linalg.pinv(ur)  # (k, 2): the twist in the set's subspace with given u, r
+    lstsq_ur = np.linalg.pinv(ctl.ur)  # (k, 2): the twist in the set's subspace with given u, r
     steps = n_max
     for k in range(n_max + 1):
         s_near, ref, ct = _nearest(path, x, y, prog, L)
@@ -219,12 +268,12 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
         v_ask = speed * (min(1.0, max(MIN_SPEED_FRACTION, to_goal / L)) if remaining <= L else 1.0)
         c, s = math.cos(psi), math.sin(psi)
         ex, ey = target[0] - x, target[1] - y
-        if kind == "pure-pursuit":
+        if ctl.kind == "pure-pursuit":
             xb, yb = c * ex + s * ey, -s * ex + c * ey
             d2 = xb * xb + yb * yb
             kappa = 2.0 * yb / d2 if d2 > 1e-18 else 0.0
-            kappa = min(max(kappa, k_lo * (1 - 1e-9)), k_hi * (1 - 1e-9))
-            zeta = basis @ (lstsq_ur @ np.array([v_ask, kappa * v_ask]))
+            kappa = min(max(kappa, ctl.k_lo * (1 - 1e-9)), ctl.k_hi * (1 - 1e-9))
+            zeta = ctl.basis @ (lstsq_ur @ np.array([v_ask, kappa * v_ask]))
         else:
             if remaining <= L:  # the last stretch: straight for the goal
                 gx, gy = goal[0] - x, goal[1] - y
@@ -237,105 +286,91 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
             want = psi_hold if psi_ref is None else psi_ref
             err = (want - psi + math.pi) % (2 * math.pi) - math.pi
             zeta = np.array([c * vx + s * vy, -s * vx + c * vy, K_PSI * err])
+        applied, scaled = wheels.step(zeta, commands[k], omegas[k])
+        desaturated += scaled
+        twists[k] = applied
+        if steers is not None:
+            steers[k] = wheels.steer
+        x, y, psi = _step(x, y, psi, float(applied[0]), float(applied[1]), float(applied[2]), dt)
+    return _Run(twists[:steps], omegas[:steps], commands[:steps], None if steers is None else steers[:steps],
+                refs[:steps + 1], cross[:steps + 1], steps, reached, desaturated)
+
+
+class _Wheels:
+    """The wheels' side of a control step, each piece the simulator's own (one formula each).
+
+    Inverse kinematics: kin.M, and for steered wheels the flip rule
+    (:func:`~wheelsim.kinematics.steering.steering_angles`) and their rolling speed at those angles. Steering limits: the simulator's
+    clip (``limiting._clip_steer``) and the one step of its slew (``limits.slew_step``). Forward
+    kinematics where the wheels could not do what was asked: ``Drive.twist_of`` (the one builder
+    of W at the steering angles), or kin.W.
+
+    State between steps: ``steer`` (m,) the steering angles (rad; (0,) without steered wheels),
+    ``omega`` (n,) the last wheel speeds (rad/s), from rest.
+    """
+
+    def __init__(self, robot: Robot, kin: Kinematics, lim: Limits, dt: float) -> None:
+        self.kin = kin
+        self.lim = lim
+        self.arrays = robot.arrays()
+        self.drive = Drive(robot) if self.arrays.steered.any() else None
+        self.steer: np.ndarray = np.zeros(0) if self.drive is None else self.drive.rest.copy()
+        self.omega = np.zeros(len(kin.wheels))
+        self.accel = lim.max_accel * dt
+        self.steer_rate = lim.max_steer_rate * dt
+        self.steer_slewed = bool(np.isfinite(lim.max_steer_rate).any())
+        # driven wheels (kin.wheels order) that steer
+        self._driven_steered = self.arrays.steered[np.asarray(self.arrays.driven, dtype=bool)]
+
+    def step(self, zeta: np.ndarray, command: np.ndarray, omega_out: np.ndarray) -> tuple[np.ndarray, bool]:
+        """One step for the controller's twist zeta (3,): the twist applied (3,) and whether it was
+        desaturated. Writes the wheel speeds asked for (before the limits) into ``command`` and
+        those turned into ``omega_out`` (n,); updates ``steer`` and ``omega``."""
+        lim = self.lim
         exact = True  # the wheels make zeta (times the desaturation scale) exactly
-        if modules is None:
-            omega = M @ zeta
+        if self.drive is None:
+            omega = self.kin.M @ zeta
         else:
-            omega, target_steer = modules.inverse(zeta, steered)  # type: ignore[arg-type]
-            limited = _limit_steer(target_steer, modules.rest, lim.max_steer)
-            if steer_slewed:
-                limited = steered + np.clip(limited - steered, -steer_rate, steer_rate)
-            exact = bool(np.all(limited == target_steer))
-            steered = limited
-        commands[k] = omega
-        worst = float(np.max(np.abs(omega) / max_speed)) if speed_limited else 0.0
+            target = steering_angles(self.arrays, zeta, self.steer)
+            omega = self.kin.M @ zeta
+            if self._driven_steered.any():
+                # a steered wheel's speed: its contact velocity along its drive axis, turned to
+                # ``target`` (the row of jacobian.system at that angle, for one twist: building the
+                # whole system every step would double a control step's time)
+                u, v, r = float(zeta[0]), float(zeta[1]), float(zeta[2])
+                w = self.arrays
+                st = w.steered
+                vx, vy = u - r * w.dy[st], v + r * w.dx[st]
+                rolling = (np.cos(target) * vx + np.sin(target) * vy) / w.a[st]
+                omega[self._driven_steered] = rolling[w.driven[st]]
+            limited = _clip_steer(target, self.drive.rest, lim.max_steer)
+            if self.steer_slewed:
+                limited = slew_step(self.steer, limited, self.steer_rate)
+            exact = bool(np.all(limited == target))
+            self.steer = limited
+        command[:] = omega
+        worst = float(np.max(np.abs(omega) / lim.max_speed)) if lim.speed_limited else 0.0
         scale = 1.0
         if worst > 1.0:
             scale = 1.0 / worst
             omega = omega * scale
-            desaturated += 1
-        if accel_limited:
+        if lim.accel_limited:
             # the controller asks for no more than max_accel allows: the whole change of wheel
             # speeds is scaled by one factor (desaturation of the acceleration), so the twist
             # changes along the asked direction instead of wheel by wheel
-            gap = omega - omega_prev
-            over = float(np.max(np.abs(gap) / accel))
+            gap = omega - self.omega
+            over = float(np.max(np.abs(gap) / self.accel))
             if over > 1.0:
-                omega = omega_prev + gap / over
+                omega = self.omega + gap / over
                 exact = False
-        omega_prev = omega
+        self.omega = omega
+        omega_out[:] = omega
         if exact:
-            applied = zeta * scale
-        elif modules is None:
-            applied = W @ omega
-        else:  # the wheels did not do what was asked: the least-squares twist of what they do
-            applied = modules.forward(omega, steered)  # type: ignore[arg-type]
-        twists[k] = applied
-        omegas[k] = omega
-        if steers is not None:
-            steers[k] = steered
-        x, y, psi = _step(x, y, psi, float(applied[0]), float(applied[1]), float(applied[2]), dt)
-    if steps == 0:
-        raise KinematicsError(f"the robot starts at the goal of {path.source} (within {tolerance:g} m): nothing to follow",
-                              source="path")
-    traj = _trajectory(robot, kin, eta, twists[:steps], omegas[:steps], None if steers is None else steers[:steps],
-                       drive, dt)
-    if not np.array_equal(commands[:steps], omegas[:steps]):  # the limits changed something: say where, as run does
-        asked = commands[:steps]
-        traj = replace(traj, command=np.vstack([asked, asked[-1:]]))
-    return FollowResult(traj, refs[:steps + 1], cross[:steps + 1], reached, float(traj.t[-1]), kind, L, float(speed),
-                        desaturated, min_radius if min_radius > 0 else math.inf)
-
-
-class _Modules:
-    """Lean per-step kinematics of a robot with steered wheels (one twist at a time).
-
-    The flip rule of :func:`wheelsim.kinematics.steering.steering_angles` and the rows of
-    :func:`wheelsim.kinematics.jacobian.system`, written for a single twist so a control
-    step costs a few small array operations instead of a general batched solve.
-    """
-
-    def __init__(self, robot: Robot, kin: Kinematics) -> None:
-        w = robot.arrays()
-        self.steered = np.array([k == "steered" for k in w.kind])
-        self.fixed = np.array([k == "fixed" for k in w.kind])
-        self.rest = w.theta[self.steered]
-        self.a, self.dx, self.dy = w.a, w.dx, w.dy
-        self.driven = np.asarray(w.driven, dtype=bool)
-        self.theta = w.theta.copy()
-        # driven wheels in kin.wheels order: which of them steer, and their index among all wheels
-        self.index = np.flatnonzero(self.driven)
-        self.driven_steered = self.steered[self.index]
-        self.M_rest = kin.M
-        self.S_fixed = kin.S[[n in {nm for nm, f in zip(w.names, self.fixed) if f} for n in kin.sliding_wheels]] \
-            if len(kin.S) else np.zeros((0, 3))
-
-    def inverse(self, zeta: np.ndarray, current: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Wheel speeds (n,) of the driven wheels and steering angles (m,) for twist (3,)."""
-        u, v, r = float(zeta[0]), float(zeta[1]), float(zeta[2])
-        st = self.steered
-        vx = u - r * self.dy[st]
-        vy = v + r * self.dx[st]
-        raw = np.arctan2(vy, vx)
-        delta = (raw - current + np.pi / 2) % np.pi - np.pi / 2
-        steer = np.where(np.hypot(vx, vy) > STILL, current + delta, current)
-        omega = self.M_rest @ zeta
-        if self.driven_steered.any():
-            rolling = (np.cos(steer) * vx + np.sin(steer) * vy) / self.a[st]
-            omega[self.driven_steered] = rolling[self.driven[st]]
-        return omega, steer
-
-    def forward(self, omega: np.ndarray, steer: np.ndarray) -> np.ndarray:
-        """The least-squares twist (3,) of wheel speeds (n,) at steering angles (m,)."""
-        theta = self.theta.copy()
-        theta[self.steered] = steer
-        X, Y = contact_rows(theta, self.dx, self.dy)
-        rows = [self.M_rest[~self.driven_steered], (X / self.a[:, None])[self.driven & self.steered],
-                self.S_fixed, (Y / self.a[:, None])[self.steered]]
-        values = [omega[~self.driven_steered], omega[self.driven_steered], np.zeros(len(self.S_fixed)),
-                  np.zeros(int(self.steered.sum()))]
-        A = np.vstack(rows)
-        return np.linalg.lstsq(A, np.concatenate(values), rcond=None)[0]
+            return zeta * scale, worst > 1.0
+        if self.drive is None:
+            return self.kin.W @ omega, worst > 1.0
+        # the wheels did not do what was asked: the least-squares twist of what they do
+        return self.drive.twist_of(omega[None], self.steer[None])[0], worst > 1.0
 
 
 def _initial(path: Path, initial: tuple[float, float, float] | np.ndarray | None) -> np.ndarray:
@@ -350,20 +385,16 @@ def _initial(path: Path, initial: tuple[float, float, float] | np.ndarray | None
     return np.array([path.xy[0, 0], path.xy[0, 1], psi])
 
 
-def _limit_steer(steer: np.ndarray, rest: np.ndarray, max_steer: np.ndarray) -> np.ndarray:
-    """Steering angles clipped to rest +- max_steer (modulo half a turn: a reversed wheel counts as straight)."""
-    delta = (steer - rest + np.pi / 2) % np.pi - np.pi / 2
-    return steer - delta + np.clip(delta, -max_steer, max_steer)
-
-
 def _step(x: float, y: float, psi: float, u: float, v: float, r: float, dt: float) -> tuple[float, float, float]:
-    """One exact SE(2) step of a held twist: integrate's closed form, in scalars (no array overhead)."""
+    """One exact SE(2) step of a held twist, in scalars: the chord ``dt sinc(r dt / 2) R(psi_m) (u, v)``
+    with se2's sinc and the heading at mid-step psi_m = psi + r dt / 2, operation for operation
+    what :func:`wheelsim.simulation.integrate.arc` computes for one step (a test checks they agree
+    to the bit), without its array set-up, which would be most of a control step's time."""
     h = 0.5 * r * dt
-    sinc = math.sin(h) / h if abs(h) > 1e-6 else 1.0 - h * h / 6.0
+    k = float(sinc(np.array(h))) * dt
     m = psi + h
     c, s = math.cos(m), math.sin(m)
-    k = dt * sinc
-    return x + k * (c * u - s * v), y + k * (s * u + c * v), psi + 2.0 * h
+    return (c * u - s * v) * k + x, (s * u + c * v) * k + y, dt * r + psi
 
 
 def _nearest(path: Path, x: float, y: float, prog: float, L: float) -> tuple[float, np.ndarray, float]:
@@ -398,31 +429,12 @@ def _nearest(path: Path, x: float, y: float, prog: float, L: float) -> tuple[flo
     return float(s[i0 + j] + f[j] * math.sqrt(seg2[j])), np.array([qx[j], qy[j]]), dist if side >= 0 else -dist
 
 
-def _trajectory(robot: Robot, kin: Kinematics, eta: np.ndarray, twists: np.ndarray, omegas: np.ndarray,
-                steers: np.ndarray | None, drive: Drive | None, dt: float) -> Trajectory:
-    """The Trajectory of the applied twists: poses by ``integrate`` (run's exact integrator)."""
-    steps = len(twists)
-    pose = integrate(twists, dt, eta, "exact")
-    t = grid_times(steps, steps * dt)
-
-    def extend(a: np.ndarray) -> np.ndarray:
-        return np.vstack([a, a[-1:]])
-
-    twist, omega = extend(twists), extend(omegas)
-    slip = side = None
-    side_wheels: tuple[str, ...] = ()
-    steer = None
-    if drive is not None and steers is not None:
-        steer = extend(steers)
-        rolling, side_slip = drive.slips(omega, twist, steer)
-        slip = rolling if len(kin.M) > np.linalg.matrix_rank(kin.M) else None
-        side = side_slip if side_slip.size else None
-        side_wheels = kin.sliding_wheels
-    else:
-        if len(kin.M) > np.linalg.matrix_rank(kin.M):
-            slip = omega - twist @ kin.M.T
-        if len(kin.S):
-            side = twist @ kin.S.T
-            side_wheels = kin.sliding_wheels
-    return Trajectory(robot.name, kin.wheels, t, pose, twist, omega, slip, side_wheels, side,
-                      steer_wheels=() if drive is None else drive.steered, steer=steer)
+def _trajectory(robot: Robot, kin: Kinematics, drive: Drive | None, eta: np.ndarray, run: _Run, dt: float) -> Trajectory:
+    """The Trajectory of the applied twists, assembled by the simulator itself (``simulator._run``:
+    ``integrate``'s exact poses, slip where the wheels can fight, steering and castor swivel
+    angles), so ``follow`` carries the columns ``run`` does for the same robot."""
+    plan = Plan(run.omegas, run.twists, run.steps, "hold", run.steers)
+    traj = _run(robot, kin, plan, run.steps * dt, dt, eta, "exact", drive)
+    if not np.array_equal(run.commands, run.omegas):  # the limits changed something: say where, as run does
+        traj = replace(traj, command=extend(run.commands))
+    return traj
