@@ -3,13 +3,18 @@
 In-process, every refusal is a :class:`wheelsim.errors.WheelsimError` (nothing else may
 escape parse_robot, the schedule parsers or Kinematics). Through ``wheelsim.cli.main``
 the exit code is only ever 0, 1 or 2, an exit 1 prints exactly one ``wheelsim: error:``
-line, and no exception escapes (a traceback would). About 200 examples in all, so the
+line, and no exception escapes (a traceback would). About 300 examples in all, so the
 whole file takes a few seconds.
 
 A fuzz test that refuses every example proves nothing about the code behind the checks, so
 the generators are mostly sound with some fuzz in each part, and the tests count: enough
-random robot documents must reach Kinematics, and enough ``run`` examples must exit 0, each
-then checked against the closed-form arc of its constant twist.
+random robot documents must reach Kinematics, enough robot texts must load, enough
+schedules must resolve to a plan, enough ``inverse`` and ``run`` examples must exit 0.
+What gets through is checked against values derived in this file, never the code's own:
+a robot's wheel names and M (design.md's roller row) against the document the generator
+wrote, or PyYAML's reading of a corrupted text; a schedule's per-step plan against one
+resolved here by hand; ``inverse``'s wheel speeds against M twist and the max_speed scaling
+worked out here; ``run``'s last pose against the closed-form arc of its constant twist.
 """
 
 from __future__ import annotations
