@@ -241,3 +241,17 @@ def test_undrawable_run_hints_at_skipping_pictures_only_where_it_can(tmp_path: P
     code, _, err = run_main(["plot", str(tmp_path / "far.csv"), "--robot", robot, "--png", str(tmp_path / "p.png")],
                             capsys)
     assert code == 1 and "cannot draw the run" in err and "--no-png" not in err, err
+
+
+@pytest.mark.parametrize("wheel, hint", [
+    ("{name: a, a: 0.1, dx: 1e5, dy: 0.2}", "lengths are in metres"),
+    ("{name: a, a: 0.1, dx: 0, dy: 0.2, max_speed: 1e300}", "speeds are rad/s"),
+    ("{name: a, a: 0.1, dx: 0, dy: 0.2, max_accel: 1e9}", "accelerations rad/s^2"),
+])
+def test_a_value_beyond_a_bound_gets_the_hint_of_its_own_units(wheel: str, hint: str) -> None:
+    from wheelsim.errors import RobotFileError
+    from wheelsim.model.robotfile import parse_robot
+
+    with pytest.raises(RobotFileError) as info:
+        parse_robot(f"name: m\nwheels:\n  - {wheel}\n  - {{name: b, a: 0.1, dx: 0, dy: -0.2}}\n", "m.yaml")
+    assert info.value.hint is not None and hint in info.value.hint, info.value.hint

@@ -9,6 +9,7 @@ import pytest
 
 from wheelsim.errors import KinematicsError, OptionError, ScheduleError
 from wheelsim.kinematics.jacobian import Kinematics
+from wheelsim.model.robotfile import parse_robot
 from wheelsim.simulation.inputs import Twists, WheelSpeeds
 from wheelsim.simulation.plan import make_plan, resolve
 from wheelsim.simulation.schedule_files import load_schedule, parse_csv_schedule, parse_yaml_schedule
@@ -260,3 +261,13 @@ def test_a_recorded_csv_table_larger_than_a_yaml_file_loads(tmp_path) -> None:
     big_yaml.write_text("segments:\n" + "  - {duration: 0.1, omega: [1, 1]}\n" * 40_000)
     with pytest.raises(ScheduleError, match="larger than 1 MiB"):
         load_schedule(big_yaml)
+
+
+def test_a_segment_too_long_to_simulate_is_said_once_with_the_right_fix() -> None:
+    schedule = parse_yaml_schedule("segments:\n  - {duration: 1e300, omega: [1, 1]}\n", "s.yaml")
+    with pytest.raises(ScheduleError) as info:
+        simulate(parse_robot("name: d\nwheels:\n  - {name: l, a: 0.1, dx: 0, dy: 0.2}\n  - {name: r, a: 0.1, dx: 0, dy: -0.2}\n"),
+                 schedule=schedule, dt=0.1)
+    text = str(info.value)
+    assert text.count("1e+300") == 1 and "at most 50,000,000 steps" in text, text
+    assert info.value.line == 2 and info.value.hint == "a shorter schedule or a larger dt"

@@ -10,7 +10,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from ..errors import RobotFileError, WheelsimError, shown
-from .robot import Body, Robot, Skid, Wheel
+from .robot import MAX_RATE, MAX_SIZE, Body, Robot, Skid, Wheel
 from .textfile import file_path
 from .yamlfile import Path, field_name, line_of, parse_yaml, read_text
 
@@ -53,6 +53,16 @@ def parse_robot(text: str, source: str = "<robot>") -> Robot:
 def _translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: str) -> WheelsimError:
     """The first pydantic error as one RobotFileError with field path, line and a hint."""
     return translate(exc, data, lines, source)
+
+
+def _bound_hint(bound: float) -> str | None:
+    """What a value beyond one of the robot file's bounds may have meant: the length bound
+    (+-MAX_SIZE) and the rate bound (MAX_RATE) each have their own units."""
+    if abs(bound) == MAX_SIZE:
+        return "lengths are in metres; wheelsim models robots up to 10 km across"
+    if bound == MAX_RATE:
+        return "speeds are rad/s, accelerations rad/s^2, steering rates angle_unit per second"
+    return None
 
 
 def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: str,
@@ -101,8 +111,7 @@ def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: s
         message = f"must be greater than {err['ctx']['gt']}, got {_show(value)}"
     elif kind == "greater_than_equal":
         message = f"must be at least {err['ctx']['ge']}, got {_show(value)}"
-        if err["ctx"]["ge"] < 0:
-            hint = "lengths are in metres; wheelsim models robots up to 10 km across"
+        hint = _bound_hint(err["ctx"]["ge"])
     elif kind == "string_unicode":
         message = "the text is not valid Unicode (it holds a lone surrogate, e.g. \\ud800)"
         hint = "write the character itself, or a pair of surrogates for one beyond U+FFFF"
@@ -110,7 +119,7 @@ def translate(exc: ValidationError, data: Any, lines: dict[Path, int], source: s
         message = f"must be less than {err['ctx']['lt']}, got {_show(value)}"
     elif kind == "less_than_equal":
         message = f"must be at most {err['ctx']['le']}, got {_show(value)}"
-        hint = "lengths are in metres; wheelsim models robots up to 10 km across"
+        hint = _bound_hint(err["ctx"]["le"])
     elif kind == "enum":
         message = f"{_show(value)} is not one of {err['ctx']['expected']}"
     elif kind == "literal_error":

@@ -179,9 +179,12 @@ def _whole_steps(duration: float, dt: float, source: str, field: str, line: int 
     try:
         return step_count(duration, dt)
     except OptionError as exc:
-        raise ScheduleError(f"{what} {duration:g} s: {exc.message}", source=source, field=field, line=line,
-                            hint="make every segment a whole number of steps of dt, or choose a dt that divides them"
-                            ) from None
+        # step_count's message starts "duration X s": said once, after what the duration is of
+        message = exc.message if what == "duration" else f"{what} {duration:g} s: {exc.message}"
+        too_long = not duration / dt <= MAX_STEPS
+        hint = "a shorter schedule or a larger dt" if too_long else \
+            "make every segment a whole number of steps of dt, or choose a dt that divides them"
+        raise ScheduleError(message, source=source, field=field, line=line, hint=hint) from None
 
 
 def _too_long(schedule: Schedule, steps: int, available: int, dt: float) -> ScheduleError:

@@ -34,7 +34,7 @@ from .integrate import METHODS, arc, integrate, integrate_constant
 from .limiting import limit_commands
 from .plan import Plan, extend, make_plan, resolve
 from .schedule_files import SegmentSchedule, TableSchedule, load_schedule
-from .timegrid import DEFAULT_DT, DEFAULT_DURATION, GRID_TOL, check_dt, check_values, grid_times, step_count
+from .timegrid import DEFAULT_DT, DEFAULT_DURATION, GRID_TOL, MAX_STEPS, check_dt, check_values, grid_times, step_count
 from .trajectory import Trajectory, column_bound
 
 
@@ -183,7 +183,9 @@ def _rows(inp: Input, duration: float | None, dt: float) -> int:
     if isinstance(inp, (WheelSpeeds, Twists)):
         rows = inp.omega if isinstance(inp, WheelSpeeds) else inp.twist
         return int(rows.shape[-2]) if inp.per_step else step_count(DEFAULT_DURATION, dt)
-    return max(1, math.ceil(inp.duration / dt - GRID_TOL))
+    rows = inp.duration / dt
+    # beyond MAX_STEPS the schedule's own step count refuses it, naming the segment: 0 here
+    return max(1, math.ceil(rows - GRID_TOL)) if rows <= MAX_STEPS else 0
 
 
 def _steps_of(inp: Input, duration: float | None, dt: float) -> int | None:
