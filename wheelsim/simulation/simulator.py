@@ -183,9 +183,9 @@ def _rows(inp: Input, duration: float | None, dt: float) -> int:
     if isinstance(inp, (WheelSpeeds, Twists)):
         rows = inp.omega if isinstance(inp, WheelSpeeds) else inp.twist
         return int(rows.shape[-2]) if inp.per_step else step_count(DEFAULT_DURATION, dt)
-    rows = inp.duration / dt
+    ratio = inp.duration / dt
     # beyond MAX_STEPS the schedule's own step count refuses it, naming the segment: 0 here
-    return max(1, math.ceil(rows - GRID_TOL)) if rows <= MAX_STEPS else 0
+    return max(1, math.ceil(ratio - GRID_TOL)) if ratio <= MAX_STEPS else 0
 
 
 def _steps_of(inp: Input, duration: float | None, dt: float) -> int | None:
