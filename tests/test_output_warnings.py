@@ -33,6 +33,19 @@ def test_rpm_given_as_rad_per_s_warns(tmp_path: Path, capsys: pytest.CaptureFixt
     assert code == 0 and "rpm" not in err, err
 
 
+def test_a_fast_twist_gets_no_rpm_hint(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A twist is m/s and rad/s: a wheel speed it asks for is no sign of rpm. Scaled down by the
+    limits it is said once, by them; on a robot without limits the twist's units are recalled."""
+    args = ["run", "--duration", "1", "--out", str(tmp_path), "--no-png", "--no-gif", "--twist", "100,0,0"]
+    code, _, err = run_main(args[:1] + [MECANUM] + args[1:], capsys)
+    assert code == 0 and "rpm" not in err and "scaled down" in err, err
+    free = tmp_path / "free.yaml"
+    free.write_text("name: free\nwheels:\n  - {name: l, a: 0.1, dx: 0, dy: 0.2}\n  - {name: r, a: 0.1, dx: 0, dy: -0.2}\n")
+    code, _, err = run_main(args[:1] + [str(free)] + args[1:], capsys)
+    assert code == 0 and "rpm" not in err, err
+    assert "--twist: wheel 'l' turns at 1000 rad/s for it: a twist is u, v in m/s and r in rad/s" in err, err
+
+
 def test_fps_above_the_row_rate_warns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     csv = tmp_path / "run.csv"
     code, _, err = run_main(["run", MECANUM, "--omega", "1,1,1,1", "--duration", "2", "--dt", "0.1",

@@ -309,6 +309,11 @@ def speed_warnings(rob: Robot, traj: Trajectory, source: str) -> list[str]:
     top = float(worst[i])
     if top <= FAST_WHEEL:
         return []
+    if source == "--twist":  # the user gave m/s and rad/s, not wheel speeds: no rpm to suspect
+        if traj.limit_notes:  # the motor limits scaled it down, and said so
+            return []
+        return [f"--twist: wheel {traj.wheels[i]!r} turns at {top:.4g} rad/s for it: a twist is u, v in m/s "
+                "and r in rad/s"]
     rpm = top * 30 / math.pi
     return [f"{source}: wheel {traj.wheels[i]!r} turns at {top:.4g} rad/s ({rpm:.4g} rpm): wheel speeds are rad/s; "
             f"if you meant {top:.4g} rpm, that is {top * math.pi / 30:.4g} rad/s"]
