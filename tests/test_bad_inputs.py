@@ -241,6 +241,7 @@ def test_undrawable_run_hints_at_skipping_pictures_only_where_it_can(tmp_path: P
     code, _, err = run_main(["plot", str(tmp_path / "far.csv"), "--robot", robot, "--png", str(tmp_path / "p.png")],
                             capsys)
     assert code == 1 and "cannot draw the run" in err and "--no-png" not in err, err
+    assert err.startswith(f"wheelsim: error: {tmp_path / 'far.csv'}: cannot draw the run"), err  # names the CSV
 
 
 @pytest.mark.parametrize("wheel, hint", [

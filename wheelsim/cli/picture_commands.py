@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
-from ..errors import OptionError
+from ..errors import OptionError, OutputError
 from ..output.outputset import OutputSet
 from . import app, progress
 from .common import _ASSIGNMENT, FLAGS, note, warn, wrote
@@ -70,12 +70,19 @@ def announce_gif(info: GifInfo) -> None:
 
 
 def _load(csv: str, robot: str) -> tuple[Trajectory, Robot]:
-    """The run of a CSV and the robot file it was made with, refused unless their wheels agree."""
+    """The run of a CSV and the robot file it was made with, refused unless their wheels agree
+    and a picture can show the run (an error naming the CSV)."""
     from ..model.robotfile import load_robot
     from ..output.csvfile import read_csv
+    from ..pictures.plot import check_drawable
 
     bot = load_robot(robot)
-    return read_csv(csv, robot=bot), bot
+    traj = read_csv(csv, robot=bot)
+    try:
+        check_drawable(traj)
+    except OutputError as exc:  # says what in the run cannot be drawn; the CSV is where it is
+        raise exc.where(csv) from None
+    return traj, bot
 
 
 @app.command("plot")
