@@ -3,16 +3,22 @@ noise added to the poses, within two standard errors; it refuses what a log cann
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from tests.cli_helpers import ROBOTS
+from tests.cli_helpers import ROBOTS, ROOT
 from tests.test_odometry_inputs import assert_refused, run_main
+from wheelsim.errors import LogFileError
 from wheelsim.model.robotfile import load_robot, robot_text
+from wheelsim.odometry.calibrate import calibrate
+from wheelsim.odometry.logfile import read_log
 
 CASES = {
     # robot file: (true changes {wheel: {param: value}}, --fit, schedule)
@@ -113,3 +119,131 @@ def test_calibrate_needs_ground_truth(tmp_path: Path, capsys: pytest.CaptureFixt
     code, out, err = run_main(["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(tmp_path / "log.csv")],
                               capsys)
     assert_refused(code, out, err, "log.csv:1", "x,y,psi")
+
+
+# --------------------------------------------------------------------------------------
+# logs that cannot be fitted, and fits that did not work: refused, never "+- inf" and a file
+
+
+def _square_log(tmp: Path, capsys: pytest.CaptureFixture[str]) -> Path:
+    """A mocap log: a run of the robot as built (left radius 0.3015 m) driven by wheel speeds,
+    so the nominal robot's odometry of it is the nominal robot's run of the same speeds."""
+    (tmp / "drive.yaml").write_text(DRIVE)
+    code, _, err = run_main(["run", str(ROOT / "examples" / "differential_as_built.yaml"), "--schedule",
+                             str(tmp / "drive.yaml"), "--dt", "0.05", "--out", str(tmp), "--no-png", "--no-gif",
+                             "--csv", str(tmp / "mocap.csv")], capsys)
+    assert code == 0, err
+    return tmp / "mocap.csv"
+
+
+DRIVE = "segments:\n  - {duration: 3, omega: [2, 2]}\n  - {duration: 2, omega: [-1, 1]}\n  - {duration: 3, omega: [2, 1.5]}\n"
+
+
+def _with_cell(log: Path, out: Path, row: int, column: str, value: str | None = None, scale: float = 1.0) -> Path:
+    lines = log.read_text().splitlines()
+    c = lines[0].split(",").index(column)
+    for k in range(1, len(lines)):
+        cells = lines[k].split(",")
+        if value is not None and k == row:
+            cells[c] = value
+        elif value is None:
+            cells[c] = repr(float(cells[c]) * scale)
+        lines[k] = ",".join(cells)
+    out.write_text("\n".join(lines) + "\n")
+    return out
+
+
+def test_an_absurd_truth_value_is_refused_at_its_line_and_nothing_is_written(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """One x of 1e300 m (the probe's log): refused at its line, naming x, no scipy warning
+    (warnings are errors here), no calibrated file; positions at the 1e4 m scale bound pass."""
+    log = _with_cell(_square_log(tmp_path, capsys), tmp_path / "bad.csv", 100, "x", "1e300")
+    args = ["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(log), "--fit", "a",
+            "--write", str(tmp_path / "cal.yaml")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code, out, err = run_main(args, capsys)
+    assert_refused(code, out, err, f"{log}:101", "x", "1e+300", "10000 m")
+    assert not (tmp_path / "cal.yaml").exists()
+    for column, value, ok in (("y", "-2e4", False), ("psi", "2e6", False), ("y", "-9999", True)):
+        log = _with_cell(tmp_path / "mocap.csv", tmp_path / "edge.csv", 5, column, value)
+        if ok:
+            assert read_log(log, load_robot(ROBOTS / "differential.yaml")).truth is not None
+        else:
+            with pytest.raises(LogFileError) as exc:
+                read_log(log, load_robot(ROBOTS / "differential.yaml"))
+            assert (exc.value.line, exc.value.field) == (6, column)
+
+
+def test_a_fit_whose_residuals_overflow_is_refused_in_the_apis_words(tmp_path: Path,
+                                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """A log built in Python (no reader to bound it) with a truth of 1e300 m: the sum of squares
+    overflows, so the fit is refused (LogFileError naming the log), with no RuntimeWarning."""
+    robot = load_robot(ROBOTS / "differential.yaml")
+    log = read_log(_square_log(tmp_path, capsys), robot)
+    assert log.truth is not None
+    truth = log.truth.copy()
+    truth[100, 0] = 1e300
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(LogFileError) as exc:
+            calibrate(robot, dataclasses.replace(log, truth=truth), "a")
+    assert exc.value.source == log.source and "not finite" in exc.value.message
+
+
+def test_a_fit_that_did_not_converge_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """scipy's solver stopping without converging (forced here: it is told to stop after one
+    evaluation) is refused, and --write writes no file."""
+    import scipy.optimize
+
+    real = scipy.optimize.least_squares
+    monkeypatch.setattr(scipy.optimize, "least_squares", lambda *a, **k: real(*a, **{**k, "max_nfev": 1}))
+    log = _square_log(tmp_path, capsys)
+    code, out, err = run_main(["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(log), "--fit", "a",
+                               "--write", str(tmp_path / "cal.yaml")], capsys)
+    assert_refused(code, out, err, str(log), "did not converge")
+    assert not (tmp_path / "cal.yaml").exists()
+
+
+def test_a_fit_that_makes_the_position_residual_larger_is_warned(tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """psi logged in degrees (the probe's log): the fit trades position for heading. The RMS
+    position residual before the fit is that of the nominal robot's own run of the same wheel
+    speeds against the as-built one's (computed here from the two runs, not by calibrate), and
+    the warning says it grew from that; a log in radians gets no warning."""
+    log = _square_log(tmp_path, capsys)
+    (tmp_path / "n").mkdir()
+    code, _, err = run_main(["run", str(ROBOTS / "differential.yaml"), "--schedule", str(tmp_path / "drive.yaml"),
+                             "--dt", "0.05", "--out", str(tmp_path / "n"), "--no-png", "--no-gif",
+                             "--csv", str(tmp_path / "n" / "nominal.csv")], capsys)
+    assert code == 0, err
+
+    def xy(path: Path) -> np.ndarray:
+        lines = path.read_text().splitlines()
+        h = lines[0].split(",")
+        rows = np.array([[float(c) for c in line.split(",")] for line in lines[1:]])
+        return rows[:, [h.index("x"), h.index("y")]]
+
+    before = math.sqrt(float(np.mean(np.sum((xy(tmp_path / "n" / "nominal.csv") - xy(log)) ** 2, axis=1))))
+    code, out, err = run_main(["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(log), "--fit", "a"], capsys)
+    assert code == 0 and "warning" not in err, err
+    assert f"before {before * 1000:.4g} mm" in out
+    degrees = _with_cell(log, tmp_path / "deg.csv", 0, "psi", scale=math.degrees(1.0))
+    code, out, err = run_main(["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(degrees), "--fit", "a"],
+                              capsys)
+    assert code == 0, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"wheelsim: warning: {degrees}: "), err
+    assert "position residual larger" in lines[0] and f"position {before * 1000:.4g} ->" in lines[0]
+    assert "psi in rad" in lines[0]
+
+
+def test_phi_on_a_robot_without_roller_wheels_says_so(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "log.csv").write_text("t,angle_rear_left,angle_rear_right,steer_front_left,steer_front_right,x,y,psi\n"
+                                      "0,0,0,0,0,0,0,0\n0.1,1,1,0,0,0.05,0,0\n")
+    for fit, needles in (("phi", ["--fit", "'car' has no roller wheels", "phi"]),
+                         ("a,phi.rear_left", ["--fit", "'rear_left' is a fixed wheel", "no rollers"])):
+        code, out, err = run_main(["calibrate", str(ROBOTS / "car.yaml"), "--log", str(tmp_path / "log.csv"),
+                                   "--fit", fit], capsys)
+        assert_refused(code, out, err, *needles)

@@ -194,3 +194,57 @@ def test_drift_refuses_steered_robots(tmp_path: Path, capsys: pytest.CaptureFixt
                                "--out", str(tmp_path / "out")], capsys)
     assert_refused(code, out, err, "swerve", "steered wheels")
     assert not list((tmp_path / "out").glob("*"))
+
+
+def test_wheel_speeds_beyond_max_speed_are_clipped_and_said(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """robots/differential.yaml's wheels turn at most 6.28 rad/s: --omega 100,100 for 2 s is
+    the motion of 6.28 rad/s, 6.28 * 0.3 m * 2 s = 3.768 m straight (the odometry's, exact
+    without errors), said on stderr as run says it and under motor_limits in the JSON."""
+    errors = tmp_path / "errors.yaml"
+    errors.write_text("seed: 1\n")
+    args = ["drift", str(ROBOTS / "differential.yaml"), "--errors", str(errors), "--duration", "2", "--dt", "0.05",
+            "--runs", "2", "--no-png", "--out", str(tmp_path / "out"), "--json"]
+    code, out, err = run_main(args + ["--omega", "100,100"], capsys)
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["final_odometry_mean"][0] == pytest.approx(6.28 * 0.3 * 2, rel=1e-12)
+    assert len(result["motor_limits"]) == 1 and "clipped" in result["motor_limits"][0]
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "warning:" in lines[0] and "motor limits: wheel speeds beyond max_speed" in lines[0]
+    assert json.loads((tmp_path / "out" / "differential_drift.json").read_text())["motor_limits"] == \
+        result["motor_limits"]
+    code, out, err = run_main(args + ["--omega", "1,1"], capsys)
+    assert code == 0 and err == "" and json.loads(out)["motor_limits"] == []
+    code, out, err = run_main(args[:-1] + ["--omega", "100,100"], capsys)
+    assert code == 0 and "motor limits:" in err and "motor limits" not in out
+
+
+def test_a_study_beyond_an_hour_of_work_is_refused_before_it_starts(tmp_path: Path,
+                                                                    capsys: pytest.CaptureFixture[str],
+                                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """The probe's 1e7 runs x 1e5 steps (1e12 run-steps: 1e12 / 7.3e6 / 3600 = 38.05 hours) is
+    refused naming --runs, with what fits: 2.5e10 / 1e5 = 250,000 runs."""
+    def started(*args: object) -> None:  # should the limit go, fail here rather than run for a day
+        raise AssertionError("the study started")
+
+    monkeypatch.setattr("wheelsim.odometry.study.run_study", started)
+    errors = tmp_path / "errors.yaml"
+    errors.write_text("slip: {k: 1.0e-4}\n")
+    code, out, err = run_main(["drift", str(ROBOTS / "differential.yaml"), "--errors", str(errors), "--omega", "1,1",
+                               "--runs", "10000000", "--duration", "1000", "--dt", "0.01", "--no-png",
+                               "--out", str(tmp_path / "out")], capsys)
+    assert_refused(code, out, err, "--runs", "10,000,000 runs x 100,000 steps", "1e+12 run-steps",
+                   "38.1 hours", "at most --runs 250000")
+    assert not list((tmp_path / "out").glob("*"))
+    from wheelsim.errors import OptionError
+    from wheelsim.odometry.study import check_work
+
+    check_work(250_000, 100_000)  # exactly the limit
+    with pytest.raises(OptionError) as exc:
+        check_work(250_001, 100_000)
+    assert exc.value.source == "runs"
+    monkeypatch.setattr("os.cpu_count", lambda: 4)
+    check_work(1_000_000, 100_000, workers=4)   # four cores, four hours' worth of one
+    with pytest.raises(OptionError, match="on 4 cores"):
+        check_work(1_000_001, 100_000, workers=8)  # more workers than cores add nothing
+    check_work(25_000_000, 100_000, scheduler="tcp://x:1")  # a cluster: 100 cores assumed

@@ -78,6 +78,31 @@ def test_bad_error_file_is_one_line(text: str, needles: list[str], tmp_path: Pat
         assert needle in line, (needle, line)
 
 
+HINTS = [
+    # (text, in the line, not in the line): hints about lengths only for lengths
+    ("slip: {k: 1e10}\n", ["slip.k", "at most", "m^2/m"], ["lengths"]),
+    ("encoders: {ticks_per_rev: 1e12}\n", ["encoders.ticks_per_rev", "1e+12 ticks per revolution is too large",
+                                          "2147483648"], ["whole number, got", "lengths"]),
+    ("encoders: {ticks_per_rev: 1000000000000}\n", ["encoders.ticks_per_rev", "at most 2147483648"], ["lengths"]),
+    ("encoders: {ticks_per_rev: 8, noise: 1e9}\n", ["encoders.noise", "ticks"], ["lengths"]),
+    ("wheels:\n  all: {theta: 1e9}\n", ["wheels.all.theta.sigma", "angle_unit"], ["lengths"]),
+    ("wheels:\n  all: {dy: {bias: -1e9}}\n", ["wheels.all.dy.bias", "lengths are in metres"], []),
+]
+
+
+@pytest.mark.parametrize("text,present,absent", HINTS, ids=[str(i) for i in range(len(HINTS))])
+def test_error_file_hints_fit_the_field(text: str, present: list[str], absent: list[str], tmp_path: Path) -> None:
+    path = tmp_path / "errors.yaml"
+    path.write_text(text)
+    with pytest.raises(ErrorFileError) as exc:
+        load_errors(path)
+    line = str(exc.value)
+    for needle in present:
+        assert needle in line, (needle, line)
+    for needle in absent:
+        assert needle not in line, (needle, line)
+
+
 def test_phi_of_a_wheel_without_rollers_is_refused() -> None:
     robot = load_robot(ROBOTS / "swerve.yaml")
     with pytest.raises(ErrorFileError, match="no rollers") as exc:
@@ -117,6 +142,13 @@ BAD_LOGS = [
      ["log.csv:2", "tick count 1.5 is not a whole number"]),
     ("t,ticks_left,ticks_right", [[0, 1, 100], [0.1, 3, 200]], [], ["--ticks-per-rev"]),
     ("t,angle_left,angle_right", [[0, 0, 0]], [], ["at least two rows"]),
+    # options for ticks given with a log of angles or speeds would be ignored
+    ("t,angle_left,angle_right", [[0, 0, 0], [0.1, 1, 1]], ["--ticks-per-rev", "4096"],
+     ["--ticks-per-rev", "angle_ columns", "ignored"]),
+    ("t,omega_left,omega_right", [[0, 0, 0], [0.1, 1, 1]], ["--counter-bits", "16"],
+     ["--counter-bits", "omega_ columns", "ignored"]),
+    ("t,x,y,psi,angle_left,angle_right", [[0, 0, 0, 0, 0, 0], [0.1, 0, 2e4, 0, 1, 1]], [],
+     ["log.csv:3", "y", "y = 20000.0 m is beyond the 10000 m"]),
 ]
 
 
@@ -128,6 +160,34 @@ def test_bad_log_is_one_line(header: str, rows: list[list[float]], extra: list[s
                                "--out", str(tmp_path / "out")], capsys)
     assert_refused(code, out, err, *needles)
     assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
+
+
+def test_nanosecond_times_are_said_to_be_too_fine_for_float64(tmp_path: Path,
+                                                               capsys: pytest.CaptureFixture[str]) -> None:
+    """ROS stamps in nanoseconds: 1700000000000000000 and ...001 are one float64 (its spacing
+    there is 2^(60-52) = 256); the message says so and asks for seconds. The same time
+    written twice ("0.1", "0.10") is still just a time that does not increase."""
+    log = tmp_path / "log.csv"
+    log.write_text("t,angle_left,angle_right\n1700000000000000000,0,0\n1700000000000000001,1,1\n")
+    code, out, err = run_main(["odometry", str(ROBOTS / "differential.yaml"), "--log", str(log), "--no-png",
+                               "--out", str(tmp_path / "out")], capsys)
+    assert_refused(code, out, err, f"{log}:3", "t", "1700000000000000000 and 1700000000000000001",
+                   "float64", f"{2.0 ** (60 - 52)!r} apart", "seconds")
+    log.write_text("t,angle_left,angle_right\n0,0,0\n0.1,1,1\n0.10,2,2\n")
+    with pytest.raises(LogFileError, match=r"time does not increase \(t = 0.1 after 0.1\)"):
+        read_log(log, load_robot(ROBOTS / "differential.yaml"))
+
+
+def test_ticks_options_with_angles_are_refused_in_the_apis_words(tmp_path: Path) -> None:
+    robot = load_robot(ROBOTS / "differential.yaml")
+    path = _write(tmp_path / "log.csv", "t,angle_left,angle_right", [[0, 0, 0], [0.1, 1, 1]])
+    with pytest.raises(LogFileError) as exc:
+        read_log(path, robot, counter_bits=32)
+    assert exc.value.source == "counter_bits"
+    with pytest.raises(LogFileError) as exc:
+        read_log(path, robot).increments(4096)
+    assert exc.value.source == "ticks_per_rev"
+    assert read_log(path, robot).increments().tolist() == [[1.0, 1.0]]
 
 
 def test_overflowing_increments_are_refused_without_a_numpy_warning(tmp_path: Path) -> None:

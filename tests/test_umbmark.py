@@ -84,3 +84,31 @@ def test_umbmark_never_overwrites_its_robot(tmp_path: Path, capsys: pytest.Captu
                                "--write", str(robot)], capsys)
     assert_refused(code, out, err, "would overwrite the robot file")
     assert robot.read_bytes() == before
+
+
+def test_a_side_smaller_than_the_robot_is_blamed_on_side(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """robots/differential.yaml's wheels are 0.2 m either side of the origin: 0.4 m across (2 L,
+    L the RMS wheel distance). A smaller square (the probe's 1e-9 m) is refused naming --side,
+    not the error file's biases; 0.4 m itself is driven."""
+    errors = str(_errors(tmp_path / "e.yaml", 1.002, 1.0))
+    for side in ("1e-9", "0.39"):
+        code, out, err = run_main(["umbmark", str(ROBOTS / "differential.yaml"), "--errors", errors, "--side", side,
+                                   "--dt", "0.05"], capsys)
+        assert_refused(code, out, err, "--side", f"side {float(side):g} m", "0.4 m across its wheels")
+        assert "bias" not in err
+    _umbmark(capsys, str(ROBOTS / "differential.yaml"), "--errors", errors, "--side", "0.4", "--dt", "0.05")
+
+
+@pytest.mark.parametrize("option,ok,bad,most", [
+    # max_speed 6.28 rad/s, a = 0.3 m: straight at up to 6.28 * 0.3 = 1.884 m/s; on the spot each
+    # wheel turns at r d / a (d = 0.2 m), so r up to 6.28 * 0.3 / 0.2 = 9.42 rad/s
+    ("--speed", "1.88", "1.9", "drives straight at 1.884 m/s at most"),
+    ("--turn-rate", "9.4", "9.5", "turns on the spot at 9.42 rad/s at most"),
+])
+def test_a_square_faster_than_the_motors_is_refused(option: str, ok: str, bad: str, most: str, tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    errors = str(_errors(tmp_path / "e.yaml", 1.002, 1.0))
+    args = ["umbmark", str(ROBOTS / "differential.yaml"), "--errors", errors, "--side", "1", "--dt", "0.05"]
+    code, out, err = run_main(args + [option, bad], capsys)
+    assert_refused(code, out, err, option, "max_speed 6.28 rad/s", most)
+    _umbmark(capsys, *args[1:], option, ok)

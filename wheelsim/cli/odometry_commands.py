@@ -18,7 +18,7 @@ from ..model.robotfile import load_robot
 from ..output.outputset import OutputSet
 from ..output.table import write_table, write_text
 from . import app
-from .common import echo, echo_json, parse_floats, wrote
+from .common import echo, echo_json, parse_floats, warn, wrote
 from .run_command import plan_outputs, summary_dict, summary_text, write_outputs
 
 RobotArg = Annotated[str, typer.Argument(metavar="ROBOT.yaml", help="Robot file (YAML), e.g. robots/differential.yaml.",
@@ -193,8 +193,10 @@ def drift(
         outs.commit()
     if json_out:
         echo_json(summary)
-        return
-    echo(_drift_text(summary))
+    else:
+        echo(_drift_text(summary))
+    for text in result.limit_notes:  # as run says it: the study is of the motion the wheels could make
+        warn(f"{robot}: motor limits: {text}")
 
 
 def _drift_text(s: dict[str, Any]) -> str:
@@ -329,6 +331,13 @@ def calibrate(
     if enc.kind == "ticks" and tpr is None:
         raise OptionError(f"{log} has ticks_ columns: give the encoder resolution", source="--ticks-per-rev")
     result = fit_log(rob, enc, fit, tpr)
+    if result.worse:
+        b, a = result.rms_before, result.rms_after
+        change = {"position": f"position {b[0] * 1000:.4g} -> {a[0] * 1000:.4g} mm",
+                  "heading": f"heading {math.degrees(b[1]):.4g} -> {math.degrees(a[1]):.4g} deg"}
+        warn(f"{log}: the fit made the {' and '.join(result.worse)} residual larger ("
+             + ", ".join(change[w] for w in result.worse) + "): check the log's units (x, y in m, psi in rad, "
+             "not degrees)")
     if write is not None:
         _write_robot(outs, robot_text(result.robot, f"{rob.name}, calibrated by wheelsim calibrate from {log}:\n"
                                      + ", ".join(f"{n} = {e!r} +- {s:.2g}" for n, e, s in

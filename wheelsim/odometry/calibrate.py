@@ -7,6 +7,10 @@ so a heading error weighs like the position error it causes at the wheels. Stand
 come from the Jacobian at the solution, cov = s^2 (J^T J)^-1 with s^2 = RSS / (m - p): they
 hold when the truth's errors are independent with sd s in x, y and s / L in psi.
 
+A fit that does not converge, or whose residuals or standard errors are not finite, is
+refused (LogFileError naming the log): its estimate would be no calibration, and a file
+written from it would be the nominal one relabelled.
+
 A parameter set the log cannot separate (a rank-deficient Jacobian: two radii from a log that
 never turns the wheels differently, dx of a wheel of a robot that never yaws) is refused,
 naming the parameters of the null direction.
@@ -20,12 +24,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from pydantic import ValidationError
 
-from ..errors import LogFileError, OptionError
+from ..errors import LogFileError, OptionError, WheelsimError
 from ..kinematics.jacobian import Kinematics
 from ..model.robot import Robot, WheelKind
 from .deadreckon import dead_reckon
@@ -47,6 +53,7 @@ class Calibration:
         rms_before, rms_after: (2,) RMS position residual (m) and heading residual (rad),
             with the file's parameters from the log's first true pose, and after the fit.
         robot: the calibrated robot.
+        source: the log the fit was made to (for messages).
     """
 
     names: tuple[str, ...]
@@ -57,6 +64,16 @@ class Calibration:
     rms_before: np.ndarray
     rms_after: np.ndarray
     robot: Robot
+    source: str = "<log>"
+
+    @property
+    def worse(self) -> tuple[str, ...]:
+        """``position`` and/or ``heading`` when the fit left that RMS residual larger than the
+        file's parameters did (the fit minimises their weighted sum, so one can grow when the
+        log's units are off, e.g. psi in degrees)."""
+        # a relative margin: a residual already at round-off may move by round-off either way
+        return tuple(name for name, b, a in zip(("position", "heading"), self.rms_before, self.rms_after)
+                     if a > b * (1 + 1e-9) + 1e-12)
 
 
 def parameters(robot: Robot, fit: str) -> list[tuple[str, int]]:
@@ -72,12 +89,18 @@ def parameters(robot: Robot, fit: str) -> list[tuple[str, int]]:
         if wheel and wheel not in names:
             raise OptionError(f"robot {robot.name!r} has no wheel {wheel!r}", source="fit",
                               hint="wheels: " + ", ".join(names))
+        if param == "phi" and wheel and kinds[names.index(wheel)] != WheelKind.ROLLER:
+            raise OptionError(f"wheel {wheel!r} is a {kinds[names.index(wheel)]} wheel and has no rollers",
+                              source="fit", hint="phi (the roller angle) applies to roller wheels only")
         for i, name in enumerate(names):
             if wheel in ("", name) and not (param == "phi" and kinds[i] != WheelKind.ROLLER) and (param, i) not in out:
                 if kinds[i] == WheelKind.CASTOR and not wheel:
                     continue  # a castor moves nothing the log can see
                 out.append((param, i))
     if not out:
+        if any(p.strip().partition(".")[0] == "phi" for p in fit.split(",")) and WheelKind.ROLLER not in kinds:
+            raise OptionError(f"robot {robot.name!r} has no roller wheels: phi (the roller angle) applies to roller "
+                              "wheels only", source="fit", hint="fit a, theta, dx or dy, e.g. --fit a,dy")
         raise OptionError(f"nothing to fit in {fit!r}", source="fit", hint="e.g. --fit a,dy")
     return out
 
@@ -108,7 +131,10 @@ def calibrate(robot: Robot, log: EncoderLog, fit: str = "a", ticks_per_rev: int 
 
     def poses(x: np.ndarray) -> np.ndarray:
         values, start = x[:-3], x[-3:]
-        candidate = _robot_with(robot, chosen, values)
+        try:
+            candidate = _robot_with(robot, chosen, values)
+        except (ValidationError, WheelsimError):  # a step of the solver left the valid robots (a radius <= 0)
+            raise _Invalid(", ".join(f"{n} = {v:.3g}" for n, v in zip(labels, values))) from None
         used = log
         if log.steer is not None:  # a steered wheel's theta shifts its logged steering angles
             steer = log.steer.copy()
@@ -127,17 +153,48 @@ def calibrate(robot: Robot, log: EncoderLog, fit: str = "a", ticks_per_rev: int 
     scale = np.array([max(abs(v), 1e-3) if p not in ANGLES else 0.01 for (p, _), v in zip(chosen, file_values)]
                      + [1.0, 1.0, 0.1])
     before = residuals(x0)
+    if not _finite_sum_of_squares(before):
+        raise LogFileError("the odometry's residuals against the ground truth are too large to fit (their sum of "
+                           "squares is not finite)", source=log.source,
+                           hint="x, y in metres and psi in radians, within the 10 km wheelsim models")
     _check_rank(_jacobian(residuals, x0, scale) * scale, labels)
-    result = least_squares(residuals, x0, method="trf", x_scale=scale, xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    try:
+        # scipy's own overflow warnings are no message for a user: the result is checked below
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = least_squares(residuals, x0, method="trf", x_scale=scale, xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    except _Invalid as exc:
+        raise LogFileError(f"the fit left the robots wheelsim can model (at {exc}): the log does not fit this robot",
+                           source=log.source, hint=_UNITS_HINT) from None
+    if not result.success:
+        raise LogFileError(f"the fit did not converge ({result.message})", source=log.source, hint=_UNITS_HINT)
     J = result.jac
+    if not (np.all(np.isfinite(J)) and _finite_sum_of_squares(result.fun)):
+        raise LogFileError("the fit's residuals are not finite", source=log.source, hint=_UNITS_HINT)
     _check_rank(J * scale, labels)
     dof = max(len(result.fun) - len(x0), 1)
     s2 = float(result.fun @ result.fun) / dof
-    cov = np.linalg.inv(J.T @ J) * s2
-    stderr = np.sqrt(np.diag(cov))[:-3]
+    with np.errstate(all="ignore"):
+        cov = np.linalg.inv(J.T @ J) * s2
+        stderr = np.sqrt(np.diag(cov))[:-3]
+    if not np.all(np.isfinite(stderr)):
+        raise LogFileError("the fit's standard errors are not finite", source=log.source, hint=_UNITS_HINT)
     unit = np.array([math.degrees(1.0) if p in ANGLES and robot.angle_unit == "deg" else 1.0 for p, _ in chosen])
     return Calibration(labels, file_values * unit, result.x[:-3] * unit, stderr * unit, result.x[-3:],
-                       _rms(before, length), _rms(result.fun, length), _robot_with(robot, chosen, result.x[:-3]))
+                       _rms(before, length), _rms(result.fun, length), _robot_with(robot, chosen, result.x[:-3]),
+                       log.source)
+
+
+_UNITS_HINT = "check the log's units (x, y in m, psi in rad) and its ground truth, or fit fewer parameters"
+
+
+class _Invalid(Exception):
+    """A parameter vector that is no valid robot (raised through least_squares, caught around it)."""
+
+
+def _finite_sum_of_squares(r: np.ndarray) -> bool:
+    with np.errstate(over="ignore", invalid="ignore"):
+        return bool(np.all(np.isfinite(r))) and math.isfinite(float(r @ r))
 
 
 def _jacobian(f: Callable[[np.ndarray], np.ndarray], x: np.ndarray, scale: np.ndarray) -> np.ndarray:

@@ -42,6 +42,29 @@ Finite = Annotated[float, Field(allow_inf_nan=False, ge=-1e4, le=1e4)]
 Sigma = Annotated[float, Field(allow_inf_nan=False, ge=0, le=1e4)]
 
 
+MAX_TICKS = 1 << 31
+"""Most encoder ticks per wheel revolution (a 32-bit counter's half range)."""
+_HINTS = {
+    "angle": "angles theta and phi are in the robot file's angle_unit",
+    "k": "k is Siegwart's slip variance of a wheel's travel per metre travelled, m^2/m, e.g. 1.0e-4",
+    "noise": "noise is in encoder ticks, 1 sigma, e.g. 0.5",
+    "ticks_per_rev": f"encoder ticks per wheel revolution, a whole number from 1 to {MAX_TICKS}",
+}
+
+
+def _is_length(field_path: str | None) -> bool:
+    parts = (field_path or "").split(".")
+    return parts[0] == "wheels" and len(parts) >= 3 and parts[2] in ("a", "dx", "dy")
+
+
+def _kind_of(field_path: str | None) -> str:
+    """Which of :data:`_HINTS` explains the error-file field ``field_path`` (``''`` if none)."""
+    parts = (field_path or "").split(".")
+    if parts[0] == "wheels" and len(parts) >= 3 and parts[2] in ANGLES:
+        return "angle"
+    return parts[-1] if parts[0] in ("slip", "encoders") else ""
+
+
 class Spread(BaseModel):
     """A systematic offset and a 1-sigma random spread, in the parameter's unit."""
 
@@ -80,7 +103,7 @@ class Encoders(BaseModel):
 
     model_config = _STRICT
 
-    ticks_per_rev: Annotated[int, Field(gt=0, le=1 << 31)] | None = Field(
+    ticks_per_rev: Annotated[int, Field(gt=0, le=MAX_TICKS)] | None = Field(
         None, description="encoder ticks per wheel revolution (none: the angle is read exactly)")
     noise: Sigma = Field(0.0, description="reading noise, ticks, 1 sigma (needs ticks_per_rev)")
 
@@ -229,6 +252,13 @@ def parse_errors(text: str, source: str = "<errors>") -> ErrorModel:
             err.hint = "give a number (1-sigma spread) or {bias: ..., sigma: ...}"
         elif err.field and err.field.endswith(".sigma") and "at least" in err.message:
             err.hint = "a number is a 1-sigma spread (>= 0); a signed offset is {bias: ...}"
+        elif err.hint and err.hint.startswith("lengths are in metres") and not _is_length(err.field):
+            err.hint = _HINTS.get(_kind_of(err.field))  # the robot file's hint, about lengths, does not apply
+        ticks = data.get("encoders", {}).get("ticks_per_rev") if isinstance(data.get("encoders"), dict) else None
+        if (err.field == "encoders.ticks_per_rev" and isinstance(ticks, float) and math.isfinite(ticks)
+                and ticks.is_integer() and ticks > MAX_TICKS):
+            err.message = f"{ticks:g} ticks per revolution is too large: at most {MAX_TICKS}"
+            err.hint = _HINTS["ticks_per_rev"]
         raise err from None
     model._source, model._lines = source, lines
     return model

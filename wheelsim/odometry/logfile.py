@@ -20,18 +20,23 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
 
 import numpy as np
 
 from ..errors import LogFileError
-from ..model.robot import Robot, WheelKind
+from ..model.robot import MAX_SIZE, Robot, WheelKind
 from ..model.robotfile import did_you_mean
 from ..model.textfile import file_path, is_number, number, plain, read_text
 
 KINDS = ("angle", "ticks", "omega")
+_UNITS = {"angle": "rad", "ticks": "counts", "omega": "rad/s"}
 MAX_LOG_BYTES = 1 << 30
 """Largest log read (1 GiB)."""
 COUNTER_BITS = (16, 32)
+MAX_HEADING = 1e6
+"""Largest ground-truth |psi|, rad (160,000 turns unwrapped): more is not a heading in radians,
+and keeps the fit's squared residuals far from overflow, as :data:`MAX_SIZE` does positions."""
 
 
 @dataclass(frozen=True)
@@ -59,7 +64,14 @@ class EncoderLog:
     truth: np.ndarray | None = None
 
     def increments(self, ticks_per_rev: int | None = None) -> np.ndarray:
-        """(N, n) wheel angle turned over each step, rad; LogFileError where one overflows."""
+        """(N, n) wheel angle turned over each step, rad; LogFileError where one overflows.
+
+        ``ticks_per_rev`` is for a log of ticks only: given with angles or speeds it would be
+        ignored, so it is refused (the columns may hold ticks under another name)."""
+        if ticks_per_rev is not None and self.kind != "ticks":
+            raise LogFileError(f"{self.source} has {self.kind}_ columns ({_UNITS[self.kind]}), not ticks_: the "
+                               "encoder resolution would be ignored", source="ticks_per_rev",
+                               hint="leave it out, or name the columns ticks_<wheel> if they hold counts")
         if self.kind == "ticks" and ticks_per_rev is None:
             raise LogFileError("the log has ticks_ columns: give the encoder's ticks per revolution",
                                source="ticks_per_rev", hint="--ticks-per-rev N")
@@ -84,7 +96,7 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
     source = file_path(path, LogFileError, "encoder log")
     if counter_bits is not None and counter_bits not in COUNTER_BITS:
         raise LogFileError(f"counter width must be 16 or 32 bits, got {counter_bits}", source="counter_bits")
-    header, data = _read_table(source)
+    header, data, rows = _read_table(source)
     col = {name: i for i, name in enumerate(header)}
     if "t" not in col:
         raise LogFileError("no 't' column (time, s)", source=source, line=1, hint="header: t,angle_<wheel>,...")
@@ -105,6 +117,10 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
         raise LogFileError(f"mixed wheel columns ({' and '.join(k + '_' for k in kinds)}): give one kind for all wheels",
                            source=source, line=1)
     kind = kinds[0]
+    if counter_bits is not None and kind != "ticks":
+        raise LogFileError(f"{source} has {kind}_ columns ({_UNITS[kind]}), not ticks_: a counter width would be "
+                           "ignored", source="counter_bits", hint="leave it out, or name the columns ticks_<wheel> "
+                           "if they hold counts")
     missing = [w for w in driven if f"{kind}_{w}" not in col]
     if missing:
         raise LogFileError(f"no {kind}_{missing[0]} column (the log has {kind}_ columns for the other wheels)",
@@ -123,14 +139,47 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
     dt = np.diff(t)
     if not np.all(dt > 0):
         k = int(np.argmax(~(dt > 0)))
+        if dt[k] == 0 and _differ(rows, k, col["t"]):
+            raise LogFileError(f"times {_cell(rows, k, col['t'])} and {_cell(rows, k + 1, col['t'])} differ in the "
+                               f"file but not as float64 numbers (about 16 digits; {float(np.spacing(abs(t[k])))!r} "
+                               "apart there)", source=source, field="t", line=k + 3,
+                               hint="give t in seconds: nanoseconds since an epoch? subtract the first and divide by 1e9")
         raise LogFileError(f"time does not increase (t = {float(t[k + 1])!r} after {float(t[k])!r})", source=source,
                            field="t", line=k + 3, hint="rows must be in time order, without repeated times")
+    if has_truth:
+        _check_truth(data, [col["x"], col["y"], col["psi"]], source)
     values = data[:, [col[f"{kind}_{w}"] for w in driven]]
     if kind == "ticks":
         values = _unwrap(values, counter_bits, source, [f"ticks_{w}" for w in driven])
     return EncoderLog(source, kind, driven, t.copy(), values,
                       steered, data[:, [col[f"steer_{w}"] for w in steered]] if steered else None,
                       data[:, [col["x"], col["y"], col["psi"]]] if has_truth else None)
+
+
+def _cell(rows: list[str], k: int, c: int) -> str:
+    return rows[k].split(",")[c].strip()
+
+
+def _differ(rows: list[str], k: int, c: int) -> bool:
+    """Whether the time cells of data rows k and k + 1 are different numbers as written."""
+    try:
+        return Decimal(_cell(rows, k, c)) != Decimal(_cell(rows, k + 1, c))
+    except InvalidOperation:  # a form float() reads and Decimal does not (e.g. '1_000'): no claim
+        return False
+
+
+def _check_truth(data: np.ndarray, columns: list[int], source: str) -> None:
+    """Refuse ground-truth poses beyond the scale wheelsim models (|x|, |y| <= MAX_SIZE m,
+    |psi| <= MAX_HEADING rad), at the first such line."""
+    for c, name, bound in zip(columns, ("x", "y", "psi"), (MAX_SIZE, MAX_SIZE, MAX_HEADING)):
+        far = np.abs(data[:, c]) > bound
+        if far.any():
+            r = int(np.argmax(far))
+            unit = "rad" if name == "psi" else "m"
+            hint = ("psi is in radians (unwrapped)" if name == "psi" else
+                    "positions are in metres, within 10 km of the origin: subtract a local origin first, e.g. from UTM")
+            raise LogFileError(f"{name} = {float(data[r, c])!r} {unit} is beyond the {bound:g} {unit} wheelsim models",
+                               source=source, field=name, line=r + 2, hint=hint)
 
 
 def _unwrap(ticks: np.ndarray, bits: int | None, source: str, columns: list[str]) -> np.ndarray:
@@ -167,8 +216,9 @@ def _unwrap(ticks: np.ndarray, bits: int | None, source: str, columns: list[str]
     return out
 
 
-def _read_table(source: str) -> tuple[list[str], np.ndarray]:
-    """Header names and (rows, columns) floats of a numeric CSV, refusing what is malformed."""
+def _read_table(source: str) -> tuple[list[str], np.ndarray, list[str]]:
+    """Header names, (rows, columns) floats and the data lines of a numeric CSV, refusing what
+    is malformed."""
     lines = read_text(source, LogFileError, "encoder log", MAX_LOG_BYTES).splitlines()
     if not lines or not lines[0].strip():
         raise LogFileError("empty: no header line", source=source, line=1, hint="header: t,angle_<wheel>,...")
@@ -195,4 +245,4 @@ def _read_table(source: str) -> tuple[list[str], np.ndarray]:
     if bad.any():
         r, c = np.argwhere(bad)[0]
         raise LogFileError("a value is not finite", source=source, field=header[c], line=int(r) + 2)
-    return header, data
+    return header, data, rows

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import KinematicsError, OptionError
 from ..kinematics.jacobian import Kinematics
+from ..kinematics.limits import Limits, desaturate
 from ..model.robot import Robot
 from ..simulation.timegrid import count_text
 from .batchmotion import check_batchable
@@ -81,6 +82,14 @@ def square_steps(robot: Robot, side: float, direction: int, speed: float, turn_r
     for value, name in ((side, "side"), (speed, "speed"), (turn_rate, "turn_rate"), (dt, "dt")):
         if not (math.isfinite(value) and value > 0):
             raise OptionError(f"must be a positive number, got {value!r}", source=name)
+    kin = Kinematics.of(robot)
+    size = 2 * kin.length
+    if side < size:
+        raise OptionError(f"a square of side {side:g} m is smaller than the robot ({size:.3g} m across its wheels): "
+                          "UMBmark's small-error model needs a square several times its size", source="side",
+                          hint="e.g. side=4, Borenstein and Feng's square")
+    _within_limits(robot, kin, np.array([speed, 0.0, 0.0]), "speed", "drives straight at", "m/s")
+    _within_limits(robot, kin, np.array([0.0, 0.0, turn_rate]), "turn_rate", "turns on the spot at", "rad/s")
     leg_steps, turn_steps = side / speed / dt, (math.pi / 2) / turn_rate / dt
     if not 4 * (leg_steps + turn_steps) <= MAX_STEPS:  # also an overflow to inf
         # name the value furthest from its default in the direction that adds steps (--side 1e9: side)
@@ -91,13 +100,31 @@ def square_steps(robot: Robot, side: float, direction: int, speed: float, turn_r
         raise OptionError(f"a square of side {side:g} m at {speed:g} m/s, turning at {turn_rate:g} rad/s, takes "
                           f"{count} steps of dt {dt:g} s; at most {MAX_STEPS:,} are allowed", source=blame,
                           hint="a smaller side, a faster speed or turn rate, or a larger dt")
-    kin = Kinematics.of(robot)
     legs = max(1, round(leg_steps))
     turns = max(1, round(turn_steps))
     forward = kin.inverse(np.array([side / (legs * dt), 0.0, 0.0])) * dt
     turn = kin.inverse(np.array([0.0, 0.0, direction * (math.pi / 2) / (turns * dt)])) * dt
     one = np.vstack([np.tile(forward, (legs, 1)), np.tile(turn, (turns, 1))])
     return np.tile(one, (4, 1))
+
+
+def _within_limits(robot: Robot, kin: Kinematics, twist: np.ndarray, name: str, motion: str, unit: str) -> None:
+    """Refuse a square's speed or turn rate (the ``name`` component of ``twist``) that needs a
+    wheel beyond its max_speed: the test is of the motion asked for, which the robot cannot make.
+    (A drift study's command is clipped, as a motor controller clips it, and said so.)"""
+    lim = Limits.of(robot)
+    if not lim.speed_limited:
+        return
+    column = {w: i for i, w in enumerate(kin.wheels)}
+    omega = kin.inverse(twist)[[column[w] for w in lim.wheels]]
+    _, scale, limiting = desaturate(omega, lim.max_speed)
+    if float(scale) >= 1.0:
+        return
+    i = int(np.argmax(limiting))
+    value = float(np.max(np.abs(twist)))
+    raise OptionError(f"{value:g} {unit} needs wheel {lim.wheels[i]!r} at {abs(float(omega[i])):.4g} rad/s, "
+                      f"beyond its max_speed {float(lim.max_speed[i]):.4g} rad/s: robot {robot.name!r} {motion} "
+                      f"{value * float(scale):.4g} {unit} at most", source=name)
 
 
 def differential_pair(robot: Robot) -> tuple[int, int] | None:
@@ -147,8 +174,10 @@ def umbmark(robot: Robot, tol: Tolerances, seed: int, side: float = 4.0, runs: i
     else:
         radius = (side / 2) / math.sin(beta / 2)
         if abs(radius) <= track / 2:
-            raise KinematicsError(f"the square curls by {math.degrees(beta):.3g} degrees per leg: too much for "
-                                  "UMBmark's small-error model", hint="check the error file's biases")
+            raise KinematicsError(f"the square of side {side:g} m curls by {math.degrees(beta):.3g} degrees per leg: "
+                                  "too much for UMBmark's small-error model", source=tol.source,
+                                  hint="check the biases of the radii and the slip; UMBmark assumes errors that "
+                                       "bend each leg by a few degrees at most")
         e_d = (radius + track / 2) / (radius - track / 2)
     return Umbmark(cw, ccw, side, alpha, beta, e_d, e_b, corrected(robot, pair, e_d, e_b))
 
