@@ -266,26 +266,12 @@ def _drive(path: Path, ctl: _Controller, wheels: _Wheels, eta: np.ndarray, n_max
             break
         target, _ = path.at(s_near + L)
         v_ask = speed * (min(1.0, max(MIN_SPEED_FRACTION, to_goal / L)) if remaining <= L else 1.0)
-        c, s = math.cos(psi), math.sin(psi)
-        ex, ey = target[0] - x, target[1] - y
         if ctl.kind == "pure-pursuit":
-            xb, yb = c * ex + s * ey, -s * ex + c * ey
-            d2 = xb * xb + yb * yb
-            kappa = 2.0 * yb / d2 if d2 > 1e-18 else 0.0
-            kappa = min(max(kappa, ctl.k_lo * (1 - 1e-9)), ctl.k_hi * (1 - 1e-9))
-            zeta = ctl.basis @ (lstsq_ur @ np.array([v_ask, kappa * v_ask]))
+            zeta = _pure_pursuit(ctl, lstsq_ur, x, y, psi, target, v_ask)
         else:
-            if remaining <= L:  # the last stretch: straight for the goal
-                gx, gy = goal[0] - x, goal[1] - y
-                dist = math.hypot(gx, gy)
-                vx, vy = (v_ask * gx / dist, v_ask * gy / dist) if dist > 1e-12 else (0.0, 0.0)
-            else:  # along the path's tangent, pulled back onto it in proportion to the cross-track error
-                tx, ty = path.tangent(s_near)
-                vx = v_ask * tx + k_ct * (ref[0] - x)
-                vy = v_ask * ty + k_ct * (ref[1] - y)
-            want = psi_hold if psi_ref is None else psi_ref
-            err = (want - psi + math.pi) % (2 * math.pi) - math.pi
-            zeta = np.array([c * vx + s * vy, -s * vx + c * vy, K_PSI * err])
+            # the last stretch straight for the goal, before it along the path's tangent
+            aim = (goal[0], goal[1]) if remaining <= L else None
+            zeta = _pose_control(path, x, y, psi, s_near, ref, aim, v_ask, k_ct, psi_hold if psi_ref is None else psi_ref)
         applied, scaled = wheels.step(zeta, commands[k], omegas[k])
         desaturated += scaled
         twists[k] = applied
@@ -294,6 +280,38 @@ def _drive(path: Path, ctl: _Controller, wheels: _Wheels, eta: np.ndarray, n_max
         x, y, psi = _step(x, y, psi, float(applied[0]), float(applied[1]), float(applied[2]), dt)
     return _Run(twists[:steps], omegas[:steps], commands[:steps], None if steers is None else steers[:steps],
                 refs[:steps + 1], cross[:steps + 1], steps, reached, desaturated)
+
+
+def _pure_pursuit(ctl: _Controller, lstsq_ur: np.ndarray, x: float, y: float, psi: float,
+                  target: tuple[float, float], v_ask: float) -> np.ndarray:
+    """Pure pursuit's twist (3,): the arc tangent to the heading through ``target`` (m, ground
+    frame), curvature kappa = 2 y_B / d^2 kept within the robot's bounds, at v_ask m/s; the
+    twist of the robot's set with that u and r = kappa u (``lstsq_ur`` (k, 2): pinv of the set's u, r rows)."""
+    c, s = math.cos(psi), math.sin(psi)
+    ex, ey = target[0] - x, target[1] - y
+    xb, yb = c * ex + s * ey, -s * ex + c * ey
+    d2 = xb * xb + yb * yb
+    kappa = 2.0 * yb / d2 if d2 > 1e-18 else 0.0
+    kappa = min(max(kappa, ctl.k_lo * (1 - 1e-9)), ctl.k_hi * (1 - 1e-9))
+    return ctl.basis @ (lstsq_ur @ np.array([v_ask, kappa * v_ask]))
+
+
+def _pose_control(path: Path, x: float, y: float, psi: float, s_near: float, ref: np.ndarray,
+                  goal: tuple[float, float] | None, v_ask: float, k_ct: float, want: float) -> np.ndarray:
+    """The pose controller's twist (3,): at v_ask m/s straight for ``goal`` when given (the last
+    stretch), else along the path's tangent at s_near pulled back toward ``ref`` (the nearest
+    point) at k_ct 1/s; the heading turned toward ``want`` (rad) at K_PSI."""
+    if goal is not None:
+        gx, gy = goal[0] - x, goal[1] - y
+        dist = math.hypot(gx, gy)
+        vx, vy = (v_ask * gx / dist, v_ask * gy / dist) if dist > 1e-12 else (0.0, 0.0)
+    else:
+        tx, ty = path.tangent(s_near)
+        vx = v_ask * tx + k_ct * (ref[0] - x)
+        vy = v_ask * ty + k_ct * (ref[1] - y)
+    err = (want - psi + math.pi) % (2 * math.pi) - math.pi
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([c * vx + s * vy, -s * vx + c * vy, K_PSI * err])
 
 
 class _Wheels:
