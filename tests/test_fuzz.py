@@ -508,7 +508,7 @@ def _twist_for(draw: Any, robot: str) -> list[float]:
     return [draw(st.floats(-1, 1)), v, draw(st.floats(-2, 2))]
 
 
-CASE_KINDS = ["broken", "sound", "corrupted", "sound", "broken", "sound"]
+CASE_KINDS = ["sound", "broken", "sound", "corrupted", "sound", "broken"]
 """Half sound, a third broken on purpose, a sixth corrupted at random."""
 SEGMENT_BREAKS = ["duration", "negative", "off grid", "count", "both", "unknown", "text", "empty"]
 TABLE_BREAKS = ["first", "order", "twice", "missing", "stranger", "text", "short", "one row", "off grid"]
