@@ -571,3 +571,27 @@ def test_a_write_that_fails_names_the_output_not_its_temporary_file(tmp_path: Pa
     assert str(info.value) == f"{target}: cannot write: No space left on device (nothing of this run was kept; " \
         "the previous files are unchanged)"
     assert target.read_bytes() == b"old" and sorted(p.name for p in tmp_path.iterdir()) == ["run.gif"]
+
+
+def test_a_refused_or_failed_run_leaves_no_folder_behind(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Folders for the outputs are made when their first file is written and taken away again
+    (when still empty) if nothing is committed: a refusal before the work (memory), a path that
+    names a folder (trailing slash), a failed write. A folder that existed stays."""
+    base = ["run", MECANUM, "--omega", "1,1,1,1"]
+    code, _, err = run_main(base + ["--out", str(tmp_path / "new" / "deeper"), "--max-memory", "1M"], capsys)
+    assert code == 1 and "memory" in err, err
+    code, _, err = run_main(base + ["--csv", str(tmp_path / "o_csv") + "/"], capsys)
+    assert code == 1 and "ends in a slash" in err, err
+    with pytest.raises(OutputError):
+        with OutputSet({"csv": str(tmp_path / "made" / "r.csv")}) as outs:
+            Path(outs.temp("csv")).write_text("half")
+            raise OutputError("cannot write: No space left on device", source=outs.temp("csv"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+    (tmp_path / "kept").mkdir()
+    with pytest.raises(OutputError):
+        with OutputSet({"csv": str(tmp_path / "kept" / "r.csv")}) as outs:
+            raise OutputError("cannot write", source=outs.temp("csv"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["kept"] and not list((tmp_path / "kept").iterdir())
+    code, _, err = run_main(base + ["--duration", "0.2", "--no-gif", "--no-png", "--out", str(tmp_path / "a" / "b")],
+                            capsys)
+    assert code == 0 and (tmp_path / "a" / "b" / "mecanum.csv").exists(), err

@@ -48,19 +48,35 @@ def backup_name(pid: int | None = None) -> str:
     return f"{TEMP_PREFIX}{pid}-{secrets.token_hex(6)}.bak"
 
 
-def prepare_dir(path: str) -> None:
-    """Make sure ``path`` is (or can become) a writable directory."""
+def prepare_dir(path: str, create: bool = True) -> str | None:
+    """Make sure ``path`` is (or, with ``create`` False, can become) a writable directory.
+
+    Returns the outermost folder this made (None if none), so that a caller that then writes
+    nothing can take it away again. Without ``create`` nothing is made: the nearest folder that
+    exists must be one this process can write into.
+    """
     if os.path.islink(path) and not os.path.exists(path):
         raise OutputError(f"is a symlink to {os.readlink(path)!r}, which does not exist", source=path,
                           hint="create its target, or choose another output path")
     if os.path.exists(path) and not os.path.isdir(path):
         raise OutputError("exists and is not a directory", source=path, hint="choose another output path")
+    outermost, existing = None, os.path.abspath(path)
+    while not os.path.lexists(existing) and os.path.dirname(existing) != existing:
+        outermost, existing = existing, os.path.dirname(existing)
+    if outermost is not None and not create:
+        if not os.path.isdir(existing):
+            raise OutputError(f"cannot create directory: {existing} is a file, not a directory", source=path,
+                              hint="choose another output path")
+        if not os.access(existing, os.W_OK | os.X_OK):
+            raise OutputError(f"cannot create directory: {existing} is not writable", source=path)
+        return None
     try:
         os.makedirs(path, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"cannot create directory: {exc.strerror}", source=path) from None
     if not os.access(path, os.W_OK | os.X_OK):
         raise OutputError("directory is not writable", source=path, hint="choose another output path")
+    return outermost
 
 
 def _umask() -> int:

@@ -146,13 +146,16 @@ class OutputSet:
         self.inputs = {what: os.fspath(path) for what, path in (inputs or {}).items() if path}
         self._temps: dict[str, str] = {}
         self._extra: list[str] = []
+        self._made: list[str] = []
+        """Folders made for the outputs, taken away again (when still empty) if nothing is committed."""
         self.committed = False
         self.replaced: set[str] = set()
         """Targets that were regular files before :meth:`commit` replaced them (what a run overwrote)."""
         self._check()
         for folder in sorted({os.path.dirname(os.path.abspath(p)) for p in self.targets.values()
                               if not is_special(p)}):
-            clean_stale(folder)
+            if os.path.isdir(folder):
+                clean_stale(folder)
 
     def _check(self) -> None:
         seen: dict[str, str] = {}
@@ -172,8 +175,11 @@ class OutputSet:
                 if same or (not os.path.islink(path) and _same_file(path, given)):
                     raise OutputError(f"the {_label(key)} output would overwrite the {what} ({given})", source=path,
                                       hint="choose another output path")
-            if not is_special(path):
-                prepare_dir(os.path.dirname(path) or ".")
+            if path.endswith(os.sep) or (os.altsep is not None and path.endswith(os.altsep)):
+                raise OutputError("ends in a slash, so it names a folder, not a file", source=path,
+                                  hint="name the file, e.g. DIR/run.csv")
+            if not is_special(path):  # checked now, made when its first file is written (temp)
+                prepare_dir(os.path.dirname(path) or ".", create=False)
 
     def temp(self, key: str) -> str:
         """The temporary path to write output ``key`` to (created empty, mode 0600)."""
@@ -183,6 +189,9 @@ class OutputSet:
         ext = os.path.splitext(target)[1].lstrip(".")
         ext = ext if re.fullmatch(r"[A-Za-z0-9_]{1,16}", ext) else ""  # else no extension (or an odd one: none)
         folder = tempfile.gettempdir() if is_special(target) else os.path.dirname(os.path.abspath(target))
+        made = prepare_dir(folder)
+        if made is not None:
+            self._made.append(made)
         for _ in range(100):
             path = os.path.join(folder, temp_name(ext=ext))
             try:
@@ -283,6 +292,10 @@ class OutputSet:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
         self._temps.clear()
+        if not self.committed:
+            for folder in reversed(self._made):
+                _remove_empty_tree(folder)
+            self._made.clear()
 
     def __enter__(self) -> OutputSet:
         return self
@@ -295,6 +308,13 @@ class OutputSet:
                     exc.source = self.targets[key]
                     exc.hint = exc.hint or "nothing of this run was kept; the previous files are unchanged"
         self.discard()
+
+
+def _remove_empty_tree(folder: str) -> None:
+    """Remove ``folder`` and the empty folders below it, deepest first; a folder with a file in it stays."""
+    for root, _dirs, _files in os.walk(folder, topdown=False):
+        with contextlib.suppress(OSError):  # not empty (another process's file), or gone: left as it is
+            os.rmdir(root)
 
 
 def _same_entry(a: str, b: str) -> bool:
