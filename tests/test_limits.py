@@ -535,3 +535,19 @@ def test_vertex_enumeration_and_convex_hull_agree() -> None:
     assert a is not None and len(a) == len(b) >= 4
     for v in a:
         assert np.min(np.linalg.norm(b - v, axis=1)) < 1e-9
+
+
+def test_one_limited_wheel_of_four_bounds_no_component_of_the_box() -> None:
+    """A mecanum with max_speed on one wheel only: the set is the slab |M_fl zeta| <= 10, and
+    M_fl = (1/a)(1, tan(-45 deg), dx tan - dy) = 20 (1, -1, -0.4) has a nonzero entry in every
+    component, so each of u, v, r is unbounded both ways (move along it, and cancel in the
+    others). HiGHS's presolve had called half of these linear programs infeasible: u [0, inf]."""
+    robot = parse_robot("name: m\nwheels:\n"
+                        "  - {name: fl, a: 0.05, dx: 0.2, dy: 0.2, phi: -45, max_speed: 10}\n"
+                        "  - {name: fr, a: 0.05, dx: 0.2, dy: -0.2, phi: 45}\n"
+                        "  - {name: rl, a: 0.05, dx: -0.2, dy: 0.2, phi: 45}\n"
+                        "  - {name: rr, a: 0.05, dx: -0.2, dy: -0.2, phi: -45}\n")
+    ts = twist_set(robot)
+    assert np.allclose(ts.A, [[2.0, -2.0, -0.8]])  # M_fl / max_speed
+    for method in ("auto", "lp"):
+        assert bounding_box(ts, method) == {axis: (-math.inf, math.inf) for axis in ("u", "v", "r")}, method

@@ -553,8 +553,11 @@ def _maximise_branch(ts: TwistSet, cz: np.ndarray, cone: np.ndarray) -> float:
 
         A_ub = np.vstack([AB, -AB, cone]) if len(AB) or len(cone) else np.zeros((0, k))
         b_ub = np.concatenate([np.ones(2 * len(AB)), np.zeros(len(cone))])
-        res = linprog(-cz, A_ub=A_ub if len(A_ub) else None, b_ub=b_ub if len(A_ub) else None,
-                      bounds=[(None, None)] * k, method="highs")
+        problem = {"A_ub": A_ub if len(A_ub) else None, "b_ub": b_ub if len(A_ub) else None,
+                   "bounds": [(None, None)] * k, "method": "highs"}
+        res = linprog(-cz, **problem)
+        if res.status == 2:  # the origin is feasible: HiGHS's presolve misreads some unbounded slabs as infeasible
+            res = linprog(-cz, **problem, options={"presolve": False})
         if res.status == 3:
             return math.inf
         if res.status != 0:  # an empty branch (infeasible only if it excluded the origin; it never does)
