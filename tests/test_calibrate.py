@@ -136,7 +136,7 @@ def _square_log(tmp: Path, capsys: pytest.CaptureFixture[str]) -> Path:
     return tmp / "mocap.csv"
 
 
-DRIVE = "segments:\n  - {duration: 3, omega: [2, 2]}\n  - {duration: 2, omega: [-1, 1]}\n  - {duration: 3, omega: [2, 1.5]}\n"
+DRIVE = "segments:\n  - {duration: 2, omega: [2, 2]}\n  - {duration: 1, omega: [-1, 1]}\n  - {duration: 2, omega: [2, 1.5]}\n"
 
 
 def _with_cell(log: Path, out: Path, row: int, column: str, value: str | None = None, scale: float = 1.0) -> Path:
@@ -157,13 +157,13 @@ def test_an_absurd_truth_value_is_refused_at_its_line_and_nothing_is_written(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """One x of 1e300 m (the probe's log): refused at its line, naming x, no scipy warning
     (warnings are errors here), no calibrated file; positions at the 1e4 m scale bound pass."""
-    log = _with_cell(_square_log(tmp_path, capsys), tmp_path / "bad.csv", 100, "x", "1e300")
+    log = _with_cell(_square_log(tmp_path, capsys), tmp_path / "bad.csv", 50, "x", "1e300")
     args = ["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(log), "--fit", "a",
             "--write", str(tmp_path / "cal.yaml")]
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         code, out, err = run_main(args, capsys)
-    assert_refused(code, out, err, f"{log}:101", "x", "1e+300", "10000 m")
+    assert_refused(code, out, err, f"{log}:51", "x", "1e+300", "10000 m")  # data row 50 is line 51
     assert not (tmp_path / "cal.yaml").exists()
     for column, value, ok in (("y", "-2e4", False), ("psi", "2e6", False), ("y", "-9999", True)):
         log = _with_cell(tmp_path / "mocap.csv", tmp_path / "edge.csv", 5, column, value)
@@ -183,7 +183,7 @@ def test_a_fit_whose_residuals_overflow_is_refused_in_the_apis_words(tmp_path: P
     log = read_log(_square_log(tmp_path, capsys), robot)
     assert log.truth is not None
     truth = log.truth.copy()
-    truth[100, 0] = 1e300
+    truth[50, 0] = 1e300
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(LogFileError) as exc:

@@ -94,7 +94,8 @@ def test_a_side_smaller_than_the_robot_is_blamed_on_side(tmp_path: Path, capsys:
     for side in ("1e-9", "0.39"):
         code, out, err = run_main(["umbmark", str(ROBOTS / "differential.yaml"), "--errors", errors, "--side", side,
                                    "--dt", "0.05"], capsys)
-        assert_refused(code, out, err, "--side", f"side {float(side):g} m", "0.4 m across its wheels")
+        assert_refused(code, out, err, "--side", f"side {float(side):g} m",
+                       "robot 'differential' (0.4 m across its wheels)")
         assert "bias" not in err
     _umbmark(capsys, str(ROBOTS / "differential.yaml"), "--errors", errors, "--side", "0.4", "--dt", "0.05")
 

@@ -85,8 +85,8 @@ def square_steps(robot: Robot, side: float, direction: int, speed: float, turn_r
     kin = Kinematics.of(robot)
     size = 2 * kin.length
     if side < size:
-        raise OptionError(f"a square of side {side:g} m is smaller than the robot ({size:.3g} m across its wheels): "
-                          "UMBmark's small-error model needs a square several times its size", source="side",
+        raise OptionError(f"a square of side {side:g} m is smaller than robot {robot.name!r} ({size:.3g} m across "
+                          "its wheels): UMBmark's small-error model needs a square several times its size", source="side",
                           hint="e.g. side=4, Borenstein and Feng's square")
     _within_limits(robot, kin, np.array([speed, 0.0, 0.0]), "speed", "drives straight at", "m/s")
     _within_limits(robot, kin, np.array([0.0, 0.0, turn_rate]), "turn_rate", "turns on the spot at", "rad/s")
