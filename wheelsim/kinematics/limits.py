@@ -147,7 +147,7 @@ def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarra
     lags, it ramps at full rate, ``base + sign * steps * max_accel dt`` counted from the speed
     where the ramp (or its run of equal commands) began: a product, never a sum repeated per
     step, so it differs from the recurrence by round-off only. Two evaluations give these
-    values, and the one with fewer Python iterations is picked per call:
+    values, and the cheaper is picked per call:
 
     - per run of equal command rows (:func:`_slew_runs`): one closed-form ramp-and-hold
       over all wheels at once; S constant segments cost S array operations;
@@ -157,8 +157,8 @@ def slew(command: np.ndarray, dt: float, max_accel: np.ndarray, start: np.ndarra
 
     ``method="auto"`` picks the second when the command rows change more often than the
     wheels can fall behind (a step bigger than max_accel dt, or a first command out of reach
-    of ``start``); ``"runs"`` or ``"episodes"`` forces one (the tests compare both with the
-    step recurrence). Both give the same speeds up to round-off of the ramps. Only commands
+    of ``start``), weighted by ``EPISODE_COST``; ``"runs"`` or ``"episodes"`` forces one (the
+    tests compare both with the step recurrence). Both give the same speeds up to round-off of the ramps. Only commands
     the wheels lag behind at almost every step (noise bigger than max_accel dt) still cost a
     Python iteration a step.
     """
@@ -242,8 +242,9 @@ def _lag_episodes(x: np.ndarray, d: float, y0: float, jumps: np.ndarray, y: np.n
     with base = y_{k-1} and s = sign(x_k - base), up to the first j with
     s (x_j - y_{j-1}) <= d: there either |x_j - y_{j-1}| <= d and y_j = x_j (back on the
     command), or the command lies more than d the other way and a ramp in the other direction
-    starts at j. That j is searched for in windows of 256, 512, ... steps (``FIRST_WINDOW``), so an episode costs
-    array work in proportion to its length. The start y_{-1} = y0 may open the first episode.
+    starts at j. That j is searched for in windows of 256, 512, ... steps (``FIRST_WINDOW``),
+    so an episode costs array work in proportion to its length. The start y_{-1} = y0 may
+    open the first episode.
     """
     n_steps = len(x)
     # reach[i] = (i + 1) d, how far i + 1 steps at full rate go: the same products whatever its
