@@ -11,8 +11,9 @@ angles (the plan); this module turns those *commands* into what limited motors d
 - each wheel slews toward its command at ``max_accel``, starting from rest.
 
 Slewing uses :func:`wheelsim.kinematics.limits.slew`: one closed-form ramp per run of equal
-command rows, so a constant input or a schedule of S segments costs S array operations, not
-a loop per step. Rows whose wheel speeds or steering changed get the least-squares twist of
+command rows (a constant input or a schedule of S segments costs S array operations), or for
+commands that change every step one pass per lag episode of each wheel, never a loop per step
+where the wheels keep up. Rows whose wheel speeds or steering changed get the least-squares twist of
 what the wheels do; rows only scaled by desaturation keep their (scaled) twist. When no
 limit changes anything the plan is returned as it was, so runs within the limits are
 bit-for-bit what they were without limits.
