@@ -439,3 +439,41 @@ def test_follow_outputs_are_one_set_and_never_overwrite_an_input(tmp_path: FsPat
     assert not link.is_symlink() and link.read_text().startswith("t,x,y,psi") and keep.read_text() == "mine"
     written = [ln for ln in out.splitlines() if ln.startswith("wrote:")]
     assert len(written) == 1 and written[0].startswith(f"wrote: {link} ")  # one line per file, saying it replaced one
+
+
+@pytest.mark.parametrize("robot", ["differential", "car"])
+def test_pure_pursuit_refuses_a_path_that_turns_back_on_itself(robot: str) -> None:
+    """At an exact cusp the lookahead target is straight behind, where 2 y_B / d^2 = 0: the
+    differential drove on 10 m past a 1 m path's end, the car 13 m. Refused, naming the cusp."""
+    rob = parse_robot((ROOT / "robots" / f"{robot}.yaml").read_text())
+    path = make_path(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 0.0]]), None, "cob.csv")
+    with pytest.raises(KinematicsError, match=r"turns back on itself near \(1, 0\) m") as info:
+        follow(rob, path, speed=0.5)
+    assert info.value.source == "cob.csv"
+    bend = make_path(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]]), None, "bend")  # 153 degrees: not a cusp
+    assert math.degrees(math.pi - math.atan2(0.5, 1.0)) < 170
+    if robot == "differential":  # (the car's turning radius refuses this bend on its own)
+        assert follow(rob, bend, speed=0.5, lookahead=0.3).reached
+
+
+def test_a_lookahead_longer_than_the_path_is_refused_and_the_default_never_is() -> None:
+    """Every target past the path's end is the goal, so the robot stopped at once ('starts at the
+    goal') or crawled; a given lookahead is refused naming it, the default is kept to the path."""
+    square = load_path(ROOT / "paths" / "square.yaml")
+    with pytest.raises(OptionError, match=r"9 m is longer than the path \(8 m\)") as info:
+        follow(DIFF, square, lookahead=9.0)
+    assert info.value.source == "lookahead"
+    short = make_path(np.array([[0.0, 0.0], [0.3, 0.0]]), None, "short")
+    res = follow(DIFF, short, speed=0.5)
+    assert res.reached and res.lookahead == 0.3
+    with pytest.raises(OptionError, match="more than the default lookahead") as fast:
+        follow(DIFF, square, speed=1e9)
+    assert fast.value.source == "speed"
+
+
+def test_a_path_csv_names_a_repeated_column_and_a_value_not_finite(tmp_path: FsPath) -> None:
+    for text, words in (("x,x,y\n0,0,0\n1,5,0\n", "column 'x' appears 2 times"), ("x,y\n0,0\n1,nan\n", "y = nan")):
+        bad = tmp_path / "p.csv"
+        bad.write_text(text)
+        with pytest.raises(PathFileError, match=words):
+            load_path(bad)

@@ -133,6 +133,8 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
     kin = Kinematics.of(robot)
     kin.require_driven()
     ctl = _controller(robot, kin, path, controller, L)
+    if ctl.kind == "pure-pursuit":
+        _refuse_cusps(robot, path)
     eta = _initial(path, initial)
     wheels = _Wheels(robot, kin, Limits.of(robot), dt)
     run = _drive(path, ctl, wheels, eta, n_max, speed, L, tolerance, dt)
@@ -144,6 +146,33 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
                         run.desaturated, ctl.min_radius if ctl.min_radius > 0 else math.inf)
 
 
+CUSP_COS = math.cos(math.radians(170.0))
+"""A path that turns by more than 170 degrees at a point turns back on itself there (a cusp)."""
+
+
+def _refuse_cusps(robot: Robot, path: Path) -> None:
+    """Refuse (KinematicsError naming ``path``) a path that turns back on itself, for pure pursuit.
+
+    At a cusp the target a lookahead further along lies behind the robot, where pure pursuit's
+    curvature 2 y_B / d^2 tends to 0: a differential drive or a car drives on, away from the
+    path, or circles a target that sits on itself. The pose controller (robots that can make
+    every twist) goes through cusps.
+    """
+    step = np.diff(path.xy, axis=0)
+    length = np.hypot(step[:, 0], step[:, 1])
+    step = step[length > 1e-12 * max(1.0, path.length)]
+    if len(step) < 2:
+        return
+    unit = step / np.hypot(step[:, 0], step[:, 1])[:, None]
+    turn = np.einsum("ij,ij->i", unit[:-1], unit[1:])
+    if np.any(turn < CUSP_COS):
+        i = int(np.argmax(turn < CUSP_COS))
+        at = path.xy[1:][length > 1e-12 * max(1.0, path.length)][i]
+        raise KinematicsError(f"the path turns back on itself near ({at[0]:.4g}, {at[1]:.4g}) m: robot "
+                              f"{robot.name!r} follows by pure pursuit, which cannot take a cusp",
+                              source=path.source, hint="split the path at the cusp and follow each part")
+
+
 def _options(robot: Robot, path: Path, controller: str, speed: float, lookahead: float | None, tolerance: float,
              duration: float | None, dt: float) -> tuple[float, int]:
     """The options checked: the lookahead (m) and the most control steps the run may take."""
@@ -153,10 +182,18 @@ def _options(robot: Robot, path: Path, controller: str, speed: float, lookahead:
     if controller not in CONTROLLERS:
         raise OptionError(f"unknown controller {controller!r}", source="controller",
                           hint="choose " + ", ".join(CONTROLLERS))
-    L = default_lookahead(robot, speed) if lookahead is None else float(lookahead)
+    # the default never reaches past the path's end: a short path is followed to its goal
+    L = min(default_lookahead(robot, speed), path.length) if lookahead is None else float(lookahead)
     if not (math.isfinite(L) and L > 0):
         raise OptionError(f"must be a positive distance, got {lookahead!r}", source="lookahead")
+    if lookahead is not None and L > path.length:  # every target would be the goal: it ends where it starts
+        raise OptionError(f"{L:.3g} m is longer than the path ({path.length:.3g} m)", source="lookahead",
+                          hint=f"a lookahead under {path.length:.3g} m")
     if L < speed * dt:  # a target nearer than one step's travel is overshot every step: the robot chatters
+        if lookahead is None:
+            raise OptionError(f"{speed:g} m/s travels {speed * dt:.3g} m a step (dt {dt:g} s), more than the default "
+                              f"lookahead of {L:.3g} m", source="speed", hint="a lower speed, a smaller dt, or a "
+                              "longer lookahead")
         raise OptionError(f"{L:.3g} m is less than one step's travel (speed {speed:g} m/s x dt {dt:g} s = "
                           f"{speed * dt:.3g} m)", source="lookahead", hint="a longer lookahead, or a smaller dt")
     total = 3.0 * path.length / speed + 10.0 if duration is None else float(duration)

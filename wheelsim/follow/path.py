@@ -143,7 +143,12 @@ def _csv_path(source: str) -> Path:
     if "x" not in header or "y" not in header:
         raise PathFileError(f"the header {lines[0].strip()!r} has no x and y columns", source=source, line=1,
                             hint="a path CSV starts with x,y or x,y,psi (a run's CSV works too)")
-    cols = [header.index("x"), header.index("y")] + ([header.index("psi")] if "psi" in header else [])
+    for name in ("x", "y", "psi"):
+        if header.count(name) > 1:
+            raise PathFileError(f"column {name!r} appears {header.count(name)} times", source=source, line=1,
+                                hint="one x, one y and at most one psi column")
+    names = ["x", "y"] + (["psi"] if "psi" in header else [])
+    cols = [header.index(name) for name in names]
     rows = []
     for i, line in enumerate(lines[1:], start=2):
         if not line.strip():
@@ -157,7 +162,9 @@ def _csv_path(source: str) -> Path:
             bad = next(cells[c] for c in cols if not textfile.is_number(cells[c]))
             raise PathFileError(f"{bad.strip()!r} is not a number", source=source, line=i) from None
         if not all(math.isfinite(v) for v in values):
-            raise PathFileError("a value is not finite", source=source, line=i)
+            name = next(n for n, v in zip(names, values) if not math.isfinite(v))
+            raise PathFileError(f"{name} = {cells[cols[names.index(name)]].strip()} is not finite", source=source,
+                                line=i)
         rows.append(values)
     if not rows:
         raise PathFileError("no points after the header", source=source, line=2)
