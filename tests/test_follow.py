@@ -477,3 +477,17 @@ def test_a_path_csv_names_a_repeated_column_and_a_value_not_finite(tmp_path: FsP
         bad.write_text(text)
         with pytest.raises(PathFileError, match=words):
             load_path(bad)
+
+
+def test_coordinates_too_large_to_resolve_a_step_are_refused() -> None:
+    """At 1e15 m float64 numbers are 0.125 m apart (2^-52 x 2^49), while a step of 0.5 m/s x
+    0.01 s is 5 mm: the robot stood still and reported nonsense. 1e9 m (1.2e-7 m apart) is fine."""
+    far = make_path(np.array([[1e15, 0.0], [1e15 + 2.0, 0.0]]), None, "far.csv")
+    with pytest.raises(OptionError, match="0.125 m apart") as info:
+        follow(X_MECANUM, far, speed=0.5)
+    assert info.value.source == "far.csv" and math.ulp(1e15) == 0.125
+    near = make_path(np.array([[1e9, 0.0], [1e9 + 2.0, 0.0]]), None, "near.csv")
+    assert follow(X_MECANUM, near, speed=0.5).reached
+    with pytest.raises(OptionError) as start:
+        follow(X_MECANUM, near, speed=0.5, initial=(1e300, 0.0, 0.0))
+    assert start.value.source == "initial"

@@ -136,6 +136,7 @@ def follow(robot: Robot, path: Path, *, controller: str = "auto", speed: float =
     if ctl.kind == "pure-pursuit":
         _refuse_cusps(robot, path)
     eta = _initial(path, initial)
+    _check_resolution(path, eta, speed, dt)
     wheels = _Wheels(robot, kin, Limits.of(robot), dt)
     run = _drive(path, ctl, wheels, eta, n_max, speed, L, tolerance, dt)
     if run.steps == 0:
@@ -438,6 +439,25 @@ def _initial(path: Path, initial: tuple[float, float, float] | np.ndarray | None
     d = path.xy[1] - path.xy[0]
     psi = float(path.psi[0]) if path.psi is not None else math.atan2(d[1], d[0])
     return np.array([path.xy[0, 0], path.xy[0, 1], psi])
+
+
+STEP_RESOLUTION = 1e-3
+"""The float64 spacing of the run's coordinates may be at most this fraction of one step's travel."""
+
+
+def _check_resolution(path: Path, eta: np.ndarray, speed: float, dt: float) -> None:
+    """Refuse (OptionError naming ``path``, or ``initial`` when the start is the far one) coordinates
+    so large that float64 cannot resolve a step's travel there: at 1e15 m its spacing is 0.125 m,
+    and a robot moving 5 mm a step stood still, 'ended 10 m from the goal' of a 2 m path."""
+    far_path = float(np.max(np.abs(path.xy)))
+    far = max(far_path, abs(float(eta[0])), abs(float(eta[1])))
+    spacing = math.ulp(far)
+    if spacing > STEP_RESOLUTION * speed * dt:
+        blame = "path" if far_path >= far else "initial"
+        raise OptionError(f"coordinates reach {far:.3g} m, where float64 numbers are {spacing:.3g} m apart: more than "
+                          f"{STEP_RESOLUTION:g} of a step's travel ({speed * dt:.3g} m)",
+                          source=path.source if blame == "path" else "initial",
+                          hint="subtract a local origin from the path and the start")
 
 
 def _step(x: float, y: float, psi: float, u: float, v: float, r: float, dt: float) -> tuple[float, float, float]:
