@@ -247,3 +247,32 @@ def test_phi_on_a_robot_without_roller_wheels_says_so(tmp_path: Path, capsys: py
         code, out, err = run_main(["calibrate", str(ROBOTS / "car.yaml"), "--log", str(tmp_path / "log.csv"),
                                    "--fit", fit], capsys)
         assert_refused(code, out, err, *needles)
+
+
+def test_a_log_whose_heading_wraps_at_pi_calibrates_as_the_unwrapped_one(tmp_path: Path,
+                                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    """Most motion capture reports psi in (-pi, pi]. Round the 4 m square the heading passes pi,
+    and a wrapped log differs from the odometry by whole turns, which are no error: the same fit."""
+    code, _, err = run_main(["run", str(ROOT / "examples" / "differential_as_built.yaml"), "--schedule",
+                             str(ROOT / "schedules" / "differential_square.yaml"), "--dt", "0.05", "--out",
+                             str(tmp_path), "--no-png", "--no-gif", "--csv", str(tmp_path / "mocap.csv")], capsys)
+    assert code == 0, err
+    lines = (tmp_path / "mocap.csv").read_text().splitlines()
+    c = lines[0].split(",").index("psi")
+    psi = np.array([float(line.split(",")[c]) for line in lines[1:]])
+    assert psi.max() > 1.5 * math.pi  # the square does turn past pi
+    wrapped = [lines[0]]
+    for line in lines[1:]:
+        cells = line.split(",")
+        cells[c] = repr(math.remainder(float(cells[c]), 2 * math.pi))
+        wrapped.append(",".join(cells))
+    (tmp_path / "wrapped.csv").write_text("\n".join(wrapped) + "\n")
+    results = []
+    for log in ("mocap.csv", "wrapped.csv"):
+        code, out, err = run_main(["calibrate", str(ROBOTS / "differential.yaml"), "--log", str(tmp_path / log),
+                                   "--fit", "a,dy", "--json"], capsys)
+        assert code == 0, err
+        results.append(json.loads(out))
+    assert np.allclose(results[0]["estimate"], [0.3015, 0.3, 0.2, -0.2], atol=1e-9)
+    assert np.allclose(results[1]["estimate"], results[0]["estimate"], atol=1e-9)
+    assert results[1]["residual_after"]["heading"] < 1e-9

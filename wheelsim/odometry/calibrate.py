@@ -146,6 +146,9 @@ def calibrate(robot: Robot, log: EncoderLog, fit: str = "a", ticks_per_rev: int 
 
     def residuals(x: np.ndarray) -> np.ndarray:
         r = poses(x) - truth
+        # headings compared on the circle: a log's psi wrapped to (-pi, pi] (most mocap systems)
+        # differs from the odometry's unwrapped one by whole turns, which are no error
+        r[:, 2] = (r[:, 2] + math.pi) % (2 * math.pi) - math.pi
         r[:, 2] *= length
         return r.ravel()
 
