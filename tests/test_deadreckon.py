@@ -135,3 +135,23 @@ def test_quantised_ticks_err_by_the_quantisation(tmp_path: Path, capsys: pytest.
     traj = dead_reckon(robot, read_log(tmp_path / "spin.csv", robot), tpr)
     e = q * np.floor(spin / q) - spin
     assert np.allclose(traj.pose[:, 2] - a * phi / d, a * (e[:, 1] - e[:, 0]) / (2 * d), atol=1e-12)
+
+
+def test_the_error_against_a_wrapped_truth_heading_is_taken_on_the_circle(tmp_path: Path,
+                                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    """A run's CSV whose psi is wrapped to (-pi, pi] (as motion capture gives it): its own wheel
+    speeds dead-reckon its poses, so the final error is 0, not a whole number of turns."""
+    code, _, err = run_main(["run", str(ROBOTS / "differential.yaml"), "--omega", "1,2", "--duration", "20",
+                             "--out", str(tmp_path), "--no-png", "--no-gif", "--csv", str(tmp_path / "run.csv")], capsys)
+    assert code == 0, err
+    lines = (tmp_path / "run.csv").read_text().splitlines()
+    c = lines[0].split(",").index("psi")
+    rows = [line.split(",") for line in lines[1:]]
+    assert float(rows[-1][c]) > 2 * math.pi  # r = a (2 - 1) / b = 0.75 rad/s for 20 s: 15 rad
+    for cells in rows:
+        cells[c] = repr(math.remainder(float(cells[c]), 2 * math.pi))
+    (tmp_path / "wrapped.csv").write_text(lines[0] + "\n" + "".join(",".join(r) + "\n" for r in rows))
+    code, out, err = run_main(["odometry", str(ROBOTS / "differential.yaml"), "--log", str(tmp_path / "wrapped.csv"),
+                               "--json", "--no-png", "--out", str(tmp_path / "o")], capsys)
+    assert code == 0, err
+    assert max(abs(e) for e in json.loads(out)["final_error"]) < 1e-9

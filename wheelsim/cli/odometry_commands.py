@@ -92,6 +92,8 @@ def odometry(
     files = write_outputs(outputs, outs, traj, rob)
     result = summary_dict(traj, files)
     error = None if enc.truth is None else traj.pose[-1] - enc.truth[-1]
+    if error is not None:  # on the circle: a log's psi wrapped to (-pi, pi] differs by whole turns
+        error[2] = math.remainder(float(error[2]), 2 * math.pi)
     if error is not None:
         result["final_error"] = [float(x) for x in error]
         result["units"] = {**result["units"], "final_error": ["m", "m", "rad"]}  # type: ignore[dict-item]
