@@ -491,3 +491,15 @@ def test_coordinates_too_large_to_resolve_a_step_are_refused() -> None:
     with pytest.raises(OptionError) as start:
         follow(X_MECANUM, near, speed=0.5, initial=(1e300, 0.0, 0.0))
     assert start.value.source == "initial"
+
+
+def test_a_path_too_long_for_the_default_duration_is_blamed_not_the_duration() -> None:
+    """No duration given: the default, 3 x 30 km / 0.5 m/s + 10 s = 180,010 s, is 18,001,000 steps of
+    0.01 s, over the 2,000,000 allowed; the path (and its fix) is named, not --duration."""
+    path = make_path(np.array([[0.0, 0.0], [30_000.0, 0.0]]), None, "p30k.csv")
+    with pytest.raises(OptionError, match="takes up to 180010 s .*18,001,000 control steps") as info:
+        follow(X_MECANUM, path, speed=0.5)
+    assert info.value.source == "p30k.csv"
+    with pytest.raises(OptionError) as given:
+        follow(X_MECANUM, path, speed=0.5, duration=100_000.0)
+    assert given.value.source == "duration"

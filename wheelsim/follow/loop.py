@@ -50,7 +50,7 @@ from ..simulation.limiting import _clip_steer
 from ..simulation.plan import Plan, extend
 from ..simulation.se2 import sinc
 from ..simulation.simulator import _run
-from ..simulation.timegrid import step_count
+from ..simulation.timegrid import count_text, step_count
 from ..simulation.trajectory import Trajectory
 from .path import Path
 
@@ -198,6 +198,11 @@ def _options(robot: Robot, path: Path, controller: str, speed: float, lookahead:
         raise OptionError(f"{L:.3g} m is less than one step's travel (speed {speed:g} m/s x dt {dt:g} s = "
                           f"{speed * dt:.3g} m)", source="lookahead", hint="a longer lookahead, or a smaller dt")
     total = 3.0 * path.length / speed + 10.0 if duration is None else float(duration)
+    if duration is None and not total / dt <= MAX_FOLLOW_STEPS:  # no duration given: the path's length decides
+        raise OptionError(f"following {path.length:.6g} m at {speed:g} m/s takes up to {total:.6g} s (three times "
+                          f"the path at the speed, plus 10 s), {count_text(total / dt)} control steps of dt {dt:g} s; "
+                          f"at most {MAX_FOLLOW_STEPS:,}", source=path.source,
+                          hint="a shorter path, a higher speed or a larger dt")
     n_max = step_count(round(total / dt) * dt if duration is None else total, dt)
     if n_max > MAX_FOLLOW_STEPS:
         raise OptionError(f"{n_max:,} control steps; at most {MAX_FOLLOW_STEPS:,}", source="duration",
