@@ -11,6 +11,7 @@ from tests.test_bad_inputs import run_main
 from wheelsim import load_robot, parse_robot, simulate
 from wheelsim.errors import OptionError
 from wheelsim.output import budget
+from wheelsim.simulation.trajectory import column_bound
 
 
 def test_estimate_is_linear_in_steps_columns_and_batch() -> None:
@@ -37,13 +38,13 @@ def test_columns_are_those_a_run_writes(path: Path) -> None:
     robot = load_robot(path)
     traj = simulate(robot, twist=[50.0, 0.0, 0.0], duration=0.2, dt=0.1)
     assert traj.command is not None
-    assert budget.run_columns(robot) == len(traj.columns()) + (len(traj.wheels) if traj.slip is None else 0)
+    assert column_bound(robot) == len(traj.columns()) + (len(traj.wheels) if traj.slip is None else 0)
 
 
 def test_columns_of_a_64_wheel_robot_without_limits() -> None:
     wheels = "\n".join(f"  - {{name: w{i}, a: 0.1, theta: {i * 5.625}, dx: 1, dy: 0, phi: 45}}" for i in range(64))
     robot = parse_robot(f"name: many\nwheels:\n{wheels}\n")
-    assert budget.run_columns(robot) == 7 + 64 * 2  # t..r, 64 omega_, 64 slip_
+    assert column_bound(robot) == 7 + 64 * 2  # t..r, 64 omega_, 64 slip_
 
 
 def test_refused_with_the_steps_that_fit() -> None:

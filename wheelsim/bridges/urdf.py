@@ -89,7 +89,8 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
     Continuous joints that do not become wheels, and wheels that ``<mimic>`` another joint,
     are in the result's ``warnings``.
     """
-    _check_plain(text, source)
+    lines = _Lines(text)
+    _check_plain(text, lines, source)
     urdf, xmlr = _parser()
     messages: list[str] = []
     saved = (xmlr.on_error, xmlr.core.on_error)
@@ -104,7 +105,6 @@ def read_urdf(text: str, source: str, base: str | None = None, roller: dict[str,
     links = {link.name: link for link in model.links}
     if not links:
         raise UrdfError("the URDF has no links", source=source)
-    lines = _Lines(text)
     parent_of = _check_tree(model, links, source, lines)
     _check_finite(model, source, lines)
     if base is None:
@@ -215,9 +215,10 @@ XACRO = re.compile(r"<xacro:|xmlns:xacro|\$\{|\$\(")
 _COMMENT = re.compile(r"<!--.*?-->", re.S)
 
 
-def _check_plain(text: str, source: str) -> None:
-    """Refuse what is not plain URDF before parsing: xacro (its tags, ``${...}``, ``$(...)``) and entities."""
-    plain = _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)  # same lines, comments blank
+def _check_plain(text: str, lines: _Lines, source: str) -> None:
+    """Refuse what is not plain URDF before parsing: xacro (its tags, ``${...}``, ``$(...)``; not in
+    comments) and entities."""
+    plain = lines.text
     found = XACRO.search(plain)
     if found:
         raise UrdfError(f"this is xacro, not plain URDF (it has {found.group()!r}): wheelsim reads plain URDF",

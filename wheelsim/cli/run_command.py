@@ -22,9 +22,10 @@ from ..errors import OptionError, OutputError
 from ..kinematics.jacobian import Kinematics, analyze
 from ..model.robot import Robot, WheelKind
 from ..model.robotfile import load_robot
-from ..output.budget import check_run, parse_size, run_columns
+from ..output.budget import check_run, parse_size
 from ..output.outputset import OutputSet
 from ..simulation.timegrid import DEFAULT_DT, DEFAULT_DURATION
+from ..simulation.trajectory import column_bound
 from . import app, background, progress, report
 from .common import echo, echo_json, parse_floats, warn, wrote
 
@@ -135,7 +136,7 @@ def run(
     check_picture_paths(outputs)
     steps = _planned_steps(duration, dt, schedule, interp)
     if steps is not None:  # else simulate() refuses the grid itself, in its own words
-        check_run(steps, run_columns(rob), wheels=len(rob.wheels),
+        check_run(steps, column_bound(rob), wheels=len(rob.wheels),
                   pictures=not (no_png and no_gif) or html is not None,
                   available=None if max_memory is None else parse_size(max_memory),
                   source="--duration")

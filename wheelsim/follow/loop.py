@@ -161,14 +161,13 @@ def _refuse_cusps(robot: Robot, path: Path) -> None:
     """
     step = np.diff(path.xy, axis=0)
     length = np.hypot(step[:, 0], step[:, 1])
-    step = step[length > 1e-12 * max(1.0, path.length)]
-    if len(step) < 2:
+    keep = length > 1e-12 * max(1.0, path.length)  # repeated points make no direction
+    if np.count_nonzero(keep) < 2:
         return
-    unit = step / np.hypot(step[:, 0], step[:, 1])[:, None]
+    unit, ends = step[keep] / length[keep, None], path.xy[1:][keep]
     turn = np.einsum("ij,ij->i", unit[:-1], unit[1:])
     if np.any(turn < CUSP_COS):
-        i = int(np.argmax(turn < CUSP_COS))
-        at = path.xy[1:][length > 1e-12 * max(1.0, path.length)][i]
+        at = ends[int(np.argmax(turn < CUSP_COS))]
         raise KinematicsError(f"the path turns back on itself near ({at[0]:.4g}, {at[1]:.4g}) m: robot "
                               f"{robot.name!r} follows by pure pursuit, which cannot take a cusp",
                               source=path.source, hint="split the path at the cusp and follow each part")
@@ -389,11 +388,9 @@ class _Wheels:
         those turned into ``omega_out`` (n,); updates ``steer`` and ``omega``."""
         lim = self.lim
         exact = True  # the wheels make zeta (times the desaturation scale) exactly
-        if self.drive is None:
-            omega = self.kin.M @ zeta
-        else:
+        omega = self.kin.M @ zeta
+        if self.drive is not None:
             target = steering_angles(self.arrays, zeta, self.steer)
-            omega = self.kin.M @ zeta
             if self._driven_steered.any():
                 # a steered wheel's speed: its contact velocity along its drive axis, turned to
                 # ``target`` (the row of jacobian.system at that angle, for one twist: building the
@@ -458,10 +455,9 @@ def _check_resolution(path: Path, eta: np.ndarray, speed: float, dt: float) -> N
     far = max(far_path, abs(float(eta[0])), abs(float(eta[1])))
     spacing = math.ulp(far)
     if spacing > STEP_RESOLUTION * speed * dt:
-        blame = "path" if far_path >= far else "initial"
         raise OptionError(f"coordinates reach {far:.3g} m, where float64 numbers are {spacing:.3g} m apart: more than "
                           f"{STEP_RESOLUTION:g} of a step's travel ({speed * dt:.3g} m)",
-                          source=path.source if blame == "path" else "initial",
+                          source=path.source if far_path >= far else "initial",
                           hint="subtract a local origin from the path and the start")
 
 

@@ -100,7 +100,7 @@ def read_log(path: str | os.PathLike[str], robot: Robot, counter_bits: int | Non
     col = {name: i for i, name in enumerate(header)}
     if "t" not in col:
         raise LogFileError("no 't' column (time, s)", source=source, line=1, hint="header: t,angle_<wheel>,...")
-    driven = tuple(w.name for w in robot.wheels if w.driven and w.type != WheelKind.CASTOR)
+    driven = tuple(w.name for w in robot.wheels if w.driven and w.type.can_drive)
     steered = tuple(w.name for w in robot.wheels if w.type == WheelKind.STEERED)
     names = set(robot.wheel_names)
     for name in header:

@@ -24,7 +24,6 @@ import math
 
 from ..errors import OptionError
 from ..simulation.timegrid import MAX_VALUES
-from ..simulation.trajectory import column_bound
 
 BASE_BYTES = 200 * 2**20
 """The interpreter with numpy, pydantic and matplotlib loaded (measured ~140 MB), rounded up."""
@@ -37,10 +36,6 @@ PICTURE_BYTES_PER_STEP = 16
 def picture_bytes_per_step(wheels: int) -> int:
     """Peak bytes per step of drawing a run's PNG or GIF: the same with any number of ``wheels``."""
     return PICTURE_BYTES_PER_STEP
-
-
-run_columns = column_bound
-"""The CSV columns of a run of a robot, at most (:func:`~wheelsim.simulation.trajectory.column_bound`)."""
 
 
 def _per_step(columns: int, wheels: int, batch: int, pictures: bool) -> int:

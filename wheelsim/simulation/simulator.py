@@ -178,11 +178,11 @@ def _initial(initial: Any, size: int | None) -> np.ndarray:
 
 def _rows(inp: Input, duration: float | None, dt: float) -> int:
     """N, the run's steps, known before any work (a schedule's to the step above)."""
-    if duration is not None:
-        return step_count(duration, dt)
-    if isinstance(inp, (WheelSpeeds, Twists)):
-        rows = inp.omega if isinstance(inp, WheelSpeeds) else inp.twist
-        return int(rows.shape[-2]) if inp.per_step else step_count(DEFAULT_DURATION, dt)
+    steps = _steps_of(inp, duration, dt)
+    if steps is not None:
+        return steps
+    if isinstance(inp, (WheelSpeeds, Twists)):  # per-step rows
+        return int((inp.omega if isinstance(inp, WheelSpeeds) else inp.twist).shape[-2])
     ratio = inp.duration / dt
     # beyond MAX_STEPS the schedule's own step count refuses it, naming the segment: 0 here
     return max(1, math.ceil(ratio - GRID_TOL)) if ratio <= MAX_STEPS else 0
